@@ -1,0 +1,54 @@
+#pragma once
+// Policies decide, at each decision step, what the robot should do, in words and as an Action.
+// Every policy (the E-SocialNav model, the oracle, the classical baselines) writes its action as
+// the same sentences, so they are all compared on the same terms.
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "agents/action.h"
+#include "scenarios/scenario.h"
+#include "sim/core/image.h"
+#include "sim/core/map.h"
+#include "sim/core/types.h"
+
+namespace socnav::agents {
+
+struct Observation {
+  const sim::Snapshot& snapshot;          // true state (privileged; baselines may use it)
+  const scenarios::Scenario& scenario;    // map, goal, limits
+  const sim::Image* image = nullptr;      // egocentric frame, when the policy asked for one
+};
+
+struct Decision {
+  std::string text;    // what the policy said
+  Action action;       // what the robot will do
+  std::string status = "ok";                 // "ok" or why the action is a fallback
+  std::map<std::string, double> timings_ms;  // diagnostic only, never in deterministic output
+  // Optional direct velocity (m/s, rad/s) for reactive baselines that bypass the planner.
+  bool direct_velocity = false;
+  double v = 0, w = 0;
+};
+
+class Policy {
+ public:
+  virtual ~Policy() = default;
+  virtual std::string name() const = 0;
+  virtual bool needs_image() const { return false; }
+  virtual Decision decide(const Observation& observation) = 0;
+};
+
+struct PolicyOptions {
+  std::string model_dir;      // for model-backed policies; empty = the embedded default
+  std::uint64_t seed = 0;     // episode seed (sampling, planner)
+};
+
+// Registry keyed by the name used on the command line and in YAML; an unknown name throws
+// std::invalid_argument listing the known ones.
+std::unique_ptr<Policy> make_policy(const std::string& name, const scenarios::PolicySpec& spec,
+                                    const scenarios::Scenario& scenario,
+                                    const PolicyOptions& options);
+std::vector<std::string> policy_names();
+
+}  // namespace socnav::agents

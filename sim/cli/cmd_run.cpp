@@ -1,0 +1,76 @@
+// socnav run SCENARIO.yaml: one closed-loop episode, written to DIR/episode.json and
+// DIR/trajectory.csv.
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+
+#include "eval/metrics.h"
+#include "scenarios/scenario.h"
+#include "sim/cli/command.h"
+#include "sim/cli/frame_renderer.h"
+#include "sim/episode.h"
+#include "sim/episode_output.h"
+
+namespace socnav::cli {
+namespace {
+
+struct RunArgs {
+  std::string scenario;
+  std::string policy;
+  std::uint64_t seed = 0;
+  std::string out = "out/run";
+  double max_time = 0;
+  bool profile = false;
+  std::string model_dir;
+  std::string planner = "straight";
+};
+
+int run(const RunArgs& a) {
+  scenarios::Scenario scenario = scenarios::load_scenario(a.scenario);
+  sim::RunOptions options;
+  options.policy = a.policy;
+  options.seed = a.seed;
+  options.max_time = a.max_time;
+  options.model_dir = a.model_dir;
+  options.planner = a.planner;
+  options.render_frame = default_frame_renderer();
+  sim::EpisodeResult result = sim::run_episode(scenario, options);
+  eval::MetricValues metrics = eval::compute_basic_metrics(result.log, sim::episode_info(scenario));
+
+  std::filesystem::create_directories(a.out);
+  auto summary = sim::with_timings(sim::episode_summary(scenario, options, result, metrics), result);
+  sim::write_file_atomic(a.out + "/episode.json", summary.dump(2) + "\n");
+  sim::write_file_atomic(a.out + "/trajectory.csv", sim::trajectory_csv(result.log));
+
+  std::printf("%s  policy=%s  seed=%llu  outcome=%s  t=%.2fs  path=%.2fm  -> %s\n",
+              scenario.name.c_str(), result.policy.c_str(),
+              static_cast<unsigned long long>(a.seed), sim::to_string(result.log.outcome),
+              eval::metric(metrics, "duration"), eval::metric(metrics, "path_length"),
+              a.out.c_str());
+  if (a.profile) {
+    std::printf("%-10s %10s %8s %10s\n", "stage", "total_ms", "calls", "ms/call");
+    for (const auto& [stage, ms] : result.profile.total_ms) {
+      long calls = result.profile.calls.at(stage);
+      std::printf("%-10s %10.2f %8ld %10.4f\n", stage.c_str(), ms, calls, ms / calls);
+    }
+    std::printf("%-10s %10.2f\n", "wall", result.wall_ms);
+  }
+  return 0;
+}
+
+CommandRegistrar reg("run", [](CLI::App& app) -> std::function<int()> {
+  auto args = std::make_shared<RunArgs>();
+  auto* cmd = app.add_subcommand("run", "Run one closed-loop episode of a scenario");
+  cmd->add_option("scenario", args->scenario, "Scenario YAML file")->required();
+  cmd->add_option("--policy", args->policy, "Policy name (default: the scenario's policy)");
+  cmd->add_option("--seed", args->seed, "Episode seed");
+  cmd->add_option("--out", args->out, "Output folder")->capture_default_str();
+  cmd->add_option("--max-time", args->max_time, "Time limit in s (default: the scenario's)");
+  cmd->add_option("--model", args->model_dir, "Model folder for model-backed policies");
+  cmd->add_option("--planner", args->planner, "Planner name")->capture_default_str();
+  cmd->add_flag("--profile", args->profile, "Print wall time per pipeline stage");
+  return [args] { return run(*args); };
+});
+
+}  // namespace
+}  // namespace socnav::cli

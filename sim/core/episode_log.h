@@ -1,0 +1,52 @@
+#pragma once
+// What an episode leaves behind: one StepRecord per physics step, the events and the decisions.
+// Metrics (eval/) are computed from this log alone, so a log is all a user needs to rescore an
+// episode under another tool's metric definitions.
+#include <map>
+#include <string>
+#include <vector>
+
+#include "sim/core/types.h"
+
+namespace socnav::sim {
+
+struct StepRecord {
+  double t = 0;                     // s, time at the end of the step
+  RobotState robot;                 // pose, v, w
+  std::vector<PersonState> people;  // (n_people) positions, velocities, headings
+};
+
+enum class EventKind { kCollisionPerson, kCollisionWall, kGoalReached, kTimeout };
+const char* to_string(EventKind kind);
+
+struct Event {
+  double t = 0;
+  EventKind kind = EventKind::kTimeout;
+  int other = -1;  // person id for person collisions
+  // Fault for person collisions, HuNavSim style: true when the robot moved into the person.
+  bool robot_at_fault = false;
+};
+
+// One decision of the policy: what it said, what the robot does, and how long each part took.
+struct DecisionRecord {
+  double t = 0;
+  std::string text;      // the policy's answer in words
+  std::string action;    // canonical action sentence after parsing
+  std::string status;    // "ok", or why not (unparseable, planner timeout -> stop, ...)
+  std::string plan_status;
+  std::map<std::string, double> timings_ms;  // stage -> ms (not part of the deterministic log)
+};
+
+enum class Outcome { kSuccess, kCollision, kTimeout, kRunning };
+const char* to_string(Outcome outcome);
+
+struct EpisodeLog {
+  std::vector<StepRecord> steps;
+  std::vector<Event> events;
+  std::vector<DecisionRecord> decisions;
+  std::vector<PersonAttributes> attributes;  // (n_people), fixed for the episode
+  Outcome outcome = Outcome::kRunning;
+  double dt = 0.05;  // s, physics step
+};
+
+}  // namespace socnav::sim

@@ -1,0 +1,34 @@
+#pragma once
+// Bad input from outside (YAML, CSV, weights, tokenizer files) is thrown as InputError inside a
+// module and printed once at the CLI boundary as "socnav: error: FILE:LINE:COL: message", exit 2.
+#include <stdexcept>
+#include <string>
+
+namespace socnav {
+
+struct SourceLocation {
+  std::string file;  // path as given by the user; empty when unknown
+  int line = 0;      // 1-based; 0 when unknown (e.g. a tensor name is used instead)
+  int column = 0;    // 1-based; 0 when unknown
+
+  std::string str() const {
+    std::string s = file.empty() ? "<input>" : file;
+    if (line > 0) s += ":" + std::to_string(line) + ":" + std::to_string(column);
+    return s;
+  }
+};
+
+class InputError : public std::runtime_error {
+ public:
+  InputError(SourceLocation where, const std::string& message)
+      : std::runtime_error(where.str() + ": " + message), where_(std::move(where)),
+        message_(message) {}
+  const SourceLocation& where() const { return where_; }
+  const std::string& message() const { return message_; }
+
+ private:
+  SourceLocation where_;
+  std::string message_;
+};
+
+}  // namespace socnav

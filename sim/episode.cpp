@@ -1,0 +1,252 @@
+#include "sim/episode.h"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace socnav::sim {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+agents::RobotLimits limits_from(const scenarios::RobotSpec& r) {
+  return {r.max_speed, r.max_angular_speed, r.max_acceleration, r.max_angular_acceleration};
+}
+
+}  // namespace
+
+template <class F>
+void Episode::timed(const char* stage, F&& f) {
+  auto start = Clock::now();
+  f();
+  profile_.total_ms[stage] +=
+      std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+  profile_.calls[stage] += 1;
+}
+
+Episode::Episode(const scenarios::Scenario& scenario, const RunOptions& options)
+    : scenario_(scenario), options_(options) {
+  policy_name_ = options.policy.empty() ? scenario.policy.name : options.policy;
+  time_limit_ = options.max_time > 0 ? options.max_time : scenario.time_limit;
+  limits_ = limits_from(scenario.robot);
+  log_.dt = scenario.physics_dt;
+
+  robot_.pose = scenario.robot.start;
+  robot_.radius = scenario.robot.radius;
+  world_ = std::make_unique<World>(scenario.map, robot_.pose.position(), robot_.radius);
+  crowd_ = std::make_unique<agents::Crowd>(scenario, options.seed);
+  people_ = crowd_->initial_people();
+  for (const auto& p : people_) {
+    int index = world_->add_person(p.position, crowd_->attributes()[p.id].radius);
+    world_->set_person_active(index, p.active);
+  }
+  log_.attributes = crowd_->attributes();
+
+  agents::PolicyOptions policy_options;
+  policy_options.model_dir = options.model_dir;
+  policy_options.seed = options.seed;
+  policy_ = agents::make_policy(policy_name_, scenario.policy, scenario, policy_options);
+  planner_ = agents::make_planner(options.planner);
+  if (policy_->needs_image() && !options.render_frame) {
+    throw std::runtime_error("policy '" + policy_name_ + "' needs camera frames but no renderer "
+                             "is available");
+  }
+}
+
+Episode::~Episode() = default;
+
+Snapshot Episode::snapshot() const {
+  Snapshot s;
+  s.t = t_;
+  s.robot = robot_;
+  s.people = people_;
+  s.attributes = crowd_->attributes();
+  return s;
+}
+
+bool Episode::decision_due() const { return !done() && step_index_ >= next_decision_step_; }
+
+const Image& Episode::sense() {
+  if (policy_->needs_image() || options_.on_decision) {
+    if (options_.render_frame) timed("render", [&] { frame_ = options_.render_frame(snapshot(), scenario_); });
+  }
+  return frame_;
+}
+
+void Episode::decide() {
+  Snapshot snap = snapshot();
+  agents::Observation obs{snap, scenario_, frame_.empty() ? nullptr : &frame_};
+  timed("policy", [&] { last_decision_ = policy_->decide(obs); });
+
+  DecisionRecord rec;
+  rec.t = t_;
+  rec.text = last_decision_.text;
+  rec.action = agents::format_action(last_decision_.action);
+  rec.status = last_decision_.status;
+  rec.timings_ms = last_decision_.timings_ms;
+
+  if (!last_decision_.direct_velocity) {
+    agents::PlanRequest req;
+    req.t = t_;
+    req.robot = robot_;
+    req.goal = scenario_.robot.goal;
+    req.goal_radius = scenario_.robot.goal_radius;
+    req.action = last_decision_.action;
+    req.map = &scenario_.map;
+    for (size_t i = 0; i < people_.size(); ++i) {
+      if (!people_[i].active) continue;
+      req.people.push_back({people_[i].position, people_[i].velocity,
+                            crowd_->attributes()[i].radius});
+    }
+    req.limits = limits_;
+    req.horizon = std::max(2.0 * scenario_.decision_period, 2.0);
+    req.seed = derive_seed(options_.seed, "planner") + static_cast<std::uint64_t>(step_index_);
+    agents::Plan plan;
+    timed("plan", [&] { plan = planner_->plan(req); });
+    trajectory_ = std::move(plan.trajectory);
+    rec.plan_status = agents::to_string(plan.status);
+    rec.timings_ms["plan"] = plan.planning_ms;
+  } else {
+    rec.plan_status = "direct";
+  }
+  log_.decisions.push_back(std::move(rec));
+  if (options_.on_decision) options_.on_decision(snap, last_decision_, trajectory_, frame_);
+  long period_steps = std::max(1L, std::lround(scenario_.decision_period / scenario_.physics_dt));
+  next_decision_step_ = step_index_ + period_steps;
+}
+
+void Episode::stage_crowd_and_control(agents::CrowdCommand& crowd_cmd,
+                                      agents::VelocityCommand& robot_cmd) {
+  const double dt = scenario_.physics_dt;
+  timed("crowd", [&] { crowd_cmd = crowd_->step(snapshot(), dt); });
+  timed("control", [&] {
+    agents::VelocityCommand wanted =
+        last_decision_.direct_velocity
+            ? agents::VelocityCommand{last_decision_.v, last_decision_.w}
+            : tracker_.command(robot_, trajectory_, t_ + dt);
+    robot_cmd = agents::limit_command(wanted, robot_, limits_, dt);
+  });
+}
+
+void Episode::stage_physics(const agents::CrowdCommand& crowd_cmd,
+                            const agents::VelocityCommand& cmd) {
+  const double dt = scenario_.physics_dt;
+  timed("physics", [&] {
+    // Drive along the mid-step heading so the straight Box2D motion matches the unicycle arc.
+    double mid = robot_.pose.theta + 0.5 * cmd.w * dt;
+    world_->set_robot_velocity(cmd.v * Vec2(std::cos(mid), std::sin(mid)));
+    for (size_t i = 0; i < people_.size(); ++i) {
+      world_->set_person_active(static_cast<int>(i), crowd_cmd.active[i]);
+      if (crowd_cmd.teleport[i]) world_->teleport_person(static_cast<int>(i), *crowd_cmd.teleport[i]);
+      world_->set_person_velocity(static_cast<int>(i), crowd_cmd.velocity[i]);
+    }
+    world_->step(dt);
+  });
+  robot_.pose.theta = wrap_angle(robot_.pose.theta + cmd.w * dt);
+  Vec2 rp = world_->robot_position();
+  robot_.pose.x = rp.x();
+  robot_.pose.y = rp.y();
+  robot_.v = cmd.v;
+  robot_.w = cmd.w;
+  for (size_t i = 0; i < people_.size(); ++i) {
+    PersonState& p = people_[i];
+    p.active = crowd_cmd.active[i];
+    Vec2 before = p.position;
+    if (crowd_cmd.teleport[i]) {
+      p.position = *crowd_cmd.teleport[i];
+      p.velocity = crowd_cmd.velocity[i];
+      world_->teleport_person(static_cast<int>(i), p.position);
+    } else {
+      p.position = world_->person_position(static_cast<int>(i));
+      p.velocity = world_->person_velocity(static_cast<int>(i));
+    }
+    double speed = p.velocity.norm();
+    if (speed > 0.05) p.heading = std::atan2(p.velocity.y(), p.velocity.x());
+    constexpr double kStride = 0.7;  // m per half gait cycle
+    p.gait_phase = std::fmod(p.gait_phase + (p.position - before).norm() / kStride * M_PI,
+                             2.0 * M_PI);
+  }
+  ++step_index_;
+  t_ = static_cast<double>(step_index_) * dt;  // no accumulated rounding in logged times
+}
+
+void Episode::stage_record() {
+  timed("record", [&] {
+    StepRecord rec;
+    rec.t = t_;
+    rec.robot = robot_;
+    rec.people = people_;
+    log_.steps.push_back(std::move(rec));
+    for (const auto& c : world_->take_contacts()) {
+      Event e;
+      e.t = t_;
+      if (c.kind == WorldContact::Kind::kRobotWall) {
+        e.kind = EventKind::kCollisionWall;
+        e.robot_at_fault = true;
+      } else {
+        e.kind = EventKind::kCollisionPerson;
+        e.other = c.person;
+        // Fault: who was moving into whom (HuNavSim's robot-on-person vs person-on-robot).
+        const PersonState& p = people_[c.person];
+        Vec2 to_person = p.position - robot_.pose.position();
+        if (to_person.norm() > 1e-9) to_person.normalize();
+        Vec2 robot_vel = robot_.v * Vec2(std::cos(robot_.pose.theta), std::sin(robot_.pose.theta));
+        e.robot_at_fault = robot_vel.dot(to_person) >= -p.velocity.dot(to_person);
+      }
+      log_.events.push_back(e);
+    }
+  });
+}
+
+void Episode::stage_terminate() {
+  bool collided = false;
+  for (const auto& e : log_.events) {
+    if (e.t == t_ && (e.kind == EventKind::kCollisionPerson || e.kind == EventKind::kCollisionWall))
+      collided = true;
+  }
+  if ((robot_.pose.position() - scenario_.robot.goal).norm() <= scenario_.robot.goal_radius) {
+    log_.events.push_back({t_, EventKind::kGoalReached, -1, false});
+    log_.outcome = Outcome::kSuccess;
+  } else if (collided && scenario_.stop_on_collision) {
+    log_.outcome = Outcome::kCollision;
+  } else if (t_ >= time_limit_ - 1e-9) {
+    log_.events.push_back({t_, EventKind::kTimeout, -1, false});
+    bool any_collision = false;
+    for (const auto& e : log_.events)
+      any_collision = any_collision || e.kind == EventKind::kCollisionPerson ||
+                      e.kind == EventKind::kCollisionWall;
+    log_.outcome = any_collision ? Outcome::kCollision : Outcome::kTimeout;
+  }
+}
+
+void Episode::act() {
+  if (done()) return;
+  agents::CrowdCommand crowd_cmd;
+  agents::VelocityCommand robot_cmd;
+  stage_crowd_and_control(crowd_cmd, robot_cmd);
+  stage_physics(crowd_cmd, robot_cmd);
+  stage_record();
+  stage_terminate();
+}
+
+void Episode::step() {
+  if (done()) return;
+  if (decision_due()) {
+    sense();
+    decide();
+  }
+  act();
+}
+
+EpisodeResult run_episode(const scenarios::Scenario& scenario, const RunOptions& options) {
+  auto start = Clock::now();
+  Episode episode(scenario, options);
+  while (!episode.done()) episode.step();
+  EpisodeResult r;
+  r.log = episode.log();
+  r.profile = episode.profile();
+  r.policy = episode.policy_name();
+  r.wall_ms = std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+  return r;
+}
+
+}  // namespace socnav::sim

@@ -1,0 +1,125 @@
+#include "sim/episode_output.h"
+
+#include <box2d/b2_common.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <stdexcept>
+
+namespace socnav::sim {
+namespace {
+
+void append_number(std::string& out, double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6f", v);
+  // "-0.000000" and "0.000000" must not differ by platform rounding: normalise negative zero.
+  if (std::string(buf) == "-0.000000") std::snprintf(buf, sizeof buf, "0.000000");
+  out += buf;
+}
+
+}  // namespace
+
+std::string socnav_version() { return "0.1.0"; }
+
+eval::EpisodeInfo episode_info(const scenarios::Scenario& s) {
+  eval::EpisodeInfo info;
+  info.start = s.robot.start.position();
+  info.goal = s.robot.goal;
+  info.goal_radius = s.robot.goal_radius;
+  info.robot_radius = s.robot.radius;
+  info.time_limit = s.time_limit;
+  info.map = &s.map;
+  return info;
+}
+
+nlohmann::json metrics_json(const eval::MetricValues& metrics) {
+  nlohmann::json m = nlohmann::json::object();
+  for (const auto& [name, value] : metrics) {
+    if (std::isfinite(value)) m[name] = value;
+    else m[name] = nullptr;
+  }
+  return m;
+}
+
+nlohmann::json episode_summary(const scenarios::Scenario& scenario, const RunOptions& options,
+                               const EpisodeResult& result, const eval::MetricValues& metrics) {
+  nlohmann::json j;
+  j["scenario"] = {{"name", scenario.name}, {"file", scenario.source_file}};
+  j["seed"] = options.seed;
+  j["policy"] = result.policy;
+  j["planner"] = options.planner;
+  j["outcome"] = to_string(result.log.outcome);
+  j["metrics"] = metrics_json(metrics);
+  j["steps"] = result.log.steps.size();
+  j["physics_dt"] = scenario.physics_dt;
+  nlohmann::json events = nlohmann::json::array();
+  for (const auto& e : result.log.events) {
+    nlohmann::json ev = {{"t", e.t}, {"kind", to_string(e.kind)}};
+    if (e.other >= 0) ev["person"] = e.other;
+    if (e.kind == EventKind::kCollisionPerson || e.kind == EventKind::kCollisionWall) {
+      ev["robot_at_fault"] = e.robot_at_fault;
+    }
+    events.push_back(ev);
+  }
+  j["events"] = events;
+  nlohmann::json decisions = nlohmann::json::array();
+  for (const auto& d : result.log.decisions) {
+    decisions.push_back({{"t", d.t}, {"text", d.text}, {"action", d.action},
+                         {"status", d.status}, {"plan_status", d.plan_status}});
+  }
+  j["decisions"] = decisions;
+  return j;
+}
+
+nlohmann::json with_timings(nlohmann::json j, const EpisodeResult& result) {
+  nlohmann::json stages = nlohmann::json::object();
+  for (const auto& [stage, ms] : result.profile.total_ms) {
+    stages[stage] = {{"total_ms", ms}, {"calls", result.profile.calls.at(stage)}};
+  }
+  j["timings"] = {{"wall_ms", result.wall_ms}, {"stages", stages}};
+  j["versions"] = {{"socnav", socnav_version()},
+                   {"box2d", std::to_string(b2_version.major) + "." +
+                                 std::to_string(b2_version.minor) + "." +
+                                 std::to_string(b2_version.revision)}};
+  return j;
+}
+
+std::string trajectory_csv(const EpisodeLog& log) {
+  std::string out = "t,robot_x,robot_y,robot_theta,robot_v,robot_w";
+  size_t n = log.steps.empty() ? 0 : log.steps.front().people.size();
+  for (size_t k = 0; k < n; ++k) {
+    std::string p = "p" + std::to_string(k);
+    out += "," + p + "_x," + p + "_y," + p + "_vx," + p + "_vy";
+  }
+  out += "\n";
+  for (const auto& s : log.steps) {
+    append_number(out, s.t);
+    for (double v : {s.robot.pose.x, s.robot.pose.y, s.robot.pose.theta, s.robot.v, s.robot.w}) {
+      out += ",";
+      append_number(out, v);
+    }
+    for (const auto& p : s.people) {
+      for (double v : {p.position.x(), p.position.y(), p.velocity.x(), p.velocity.y()}) {
+        out += ",";
+        append_number(out, v);
+      }
+    }
+    out += "\n";
+  }
+  return out;
+}
+
+void write_file_atomic(const std::string& path, const std::string& text) {
+  std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) throw std::runtime_error("cannot write " + tmp);
+    out << text;
+    if (!out.flush()) throw std::runtime_error("write failed: " + tmp);
+  }
+  std::filesystem::rename(tmp, path);
+}
+
+}  // namespace socnav::sim

@@ -1,0 +1,27 @@
+# One GoogleTest executable per folder under tests/ (tests/unit -> test_unit, tests/crowd ->
+# test_crowd, ...), so one area's compile error never hides another's results.
+# Benchmarks live in tests/bench/ and are not run by ctest.
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+file(GLOB test_dirs LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)
+foreach(dir ${test_dirs})
+  get_filename_component(area ${dir} NAME)
+  if(NOT IS_DIRECTORY ${dir} OR area STREQUAL "bench" OR area STREQUAL "data")
+    continue()
+  endif()
+  file(GLOB sources CONFIGURE_DEPENDS ${dir}/*.cpp)
+  if(NOT sources)
+    continue()
+  endif()
+  add_executable(test_${area} ${sources})
+  target_link_libraries(test_${area} PRIVATE sim GTest::gtest GTest::gtest_main GTest::gmock)
+  target_compile_definitions(test_${area} PRIVATE
+    SOCNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}" SOCNAV_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  gtest_discover_tests(test_${area} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+                       DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endforeach()
+
+if(SOCNAV_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()
