@@ -2,7 +2,7 @@
 // and `stop` (never moves; the lower bound every metric report should include).
 #include <cmath>
 
-#include "agents/policies/policy.h"
+#include "agents/policies/baselines.h"
 
 namespace socnav::agents {
 namespace {
@@ -61,19 +61,10 @@ class GoalStraightPolicy : public Policy {
 
 }  // namespace
 
-std::vector<std::string> policy_names() { return {"goal-straight", "stop"}; }
+std::unique_ptr<Policy> make_stop_policy() { return std::make_unique<StopPolicy>(); }
 
-std::unique_ptr<Policy> make_policy(const std::string& name, const scenarios::PolicySpec& spec,
-                                    const scenarios::Scenario&, const PolicyOptions&) {
-  // Parameters in the scenario's policy block belong to the policy named there; another policy
-  // chosen on the command line starts from its defaults.
-  scenarios::PolicySpec own = spec;
-  if (spec.name != name) own.params = scenarios::Value::empty_map();
-  if (name == "goal-straight") return std::make_unique<GoalStraightPolicy>(own);
-  if (name == "stop") return std::make_unique<StopPolicy>();
-  std::string known;
-  for (const auto& n : policy_names()) known += (known.empty() ? "" : ", ") + n;
-  throw std::invalid_argument("unknown policy '" + name + "' (known: " + known + ")");
+std::unique_ptr<Policy> make_goal_straight_policy(const scenarios::PolicySpec& spec) {
+  return std::make_unique<GoalStraightPolicy>(spec);
 }
 
 }  // namespace socnav::agents

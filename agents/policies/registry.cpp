@@ -1,0 +1,45 @@
+// The policy registry: one line per policy, keyed by the name used on the command line and in
+// YAML. Parameters in the scenario's policy block belong to the policy named there; another
+// policy chosen on the command line starts from its defaults.
+#include <functional>
+#include <stdexcept>
+
+#include "agents/policies/baselines.h"
+
+namespace socnav::agents {
+namespace {
+
+using Factory = std::function<std::unique_ptr<Policy>(
+    const scenarios::PolicySpec&, const scenarios::Scenario&, const PolicyOptions&)>;
+
+const std::vector<std::pair<std::string, Factory>>& factories() {
+  static const std::vector<std::pair<std::string, Factory>> kFactories = {
+      {"goal-straight", [](const auto& spec, const auto&, const auto&) {
+         return make_goal_straight_policy(spec);
+       }},
+      {"stop", [](const auto&, const auto&, const auto&) { return make_stop_policy(); }},
+  };
+  return kFactories;
+}
+
+}  // namespace
+
+std::vector<std::string> policy_names() {
+  std::vector<std::string> names;
+  for (const auto& [name, factory] : factories()) names.push_back(name);
+  return names;
+}
+
+std::unique_ptr<Policy> make_policy(const std::string& name, const scenarios::PolicySpec& spec,
+                                    const scenarios::Scenario& scenario,
+                                    const PolicyOptions& options) {
+  scenarios::PolicySpec own = spec;
+  if (spec.name != name) own.params = scenarios::Value::empty_map();
+  for (const auto& [n, factory] : factories())
+    if (n == name) return factory(own, scenario, options);
+  std::string known;
+  for (const auto& n : policy_names()) known += (known.empty() ? "" : ", ") + n;
+  throw std::invalid_argument("unknown policy '" + name + "' (known: " + known + ")");
+}
+
+}  // namespace socnav::agents
