@@ -1,6 +1,18 @@
-# model: see DESIGN.md §3 for what it owns.
+# model: the E-SocialNav VLM in libtorch (DESIGN.md §3). Every .cpp under model/ is globbed into
+# one static library (adding a file needs no edit here).
+#
+# Torch (Debian libtorch-dev 1.13.1, CPU) is linked PUBLIC only so that code inside the model
+# area (tests/model, model/train) can include <torch/torch.h>; headers used outside model/
+# (model/esocialnav.h, the bench API) stay torch-free through pimpl, so agents/ and sim/ never
+# compile torch headers. Include torch in as few .cpp files as possible: it compiles slowly.
+find_package(Torch REQUIRED)
+
 file(GLOB_RECURSE model_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 if(model_sources)
   socnav_library(model ${CMAKE_CURRENT_SOURCE_DIR})
-  target_link_libraries(model PUBLIC sim_core)
+  target_link_libraries(model PUBLIC sim_core nlohmann_json::nlohmann_json torch
+                        PRIVATE Threads::Threads)
+  # Where the embedded default weights live (model/weights/esocialnav-tiny/): resolved from the
+  # source tree; SOCNAV_MODEL_DIR in the environment overrides it at run time.
+  target_compile_definitions(model PRIVATE SOCNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()
