@@ -21,6 +21,8 @@ find_package(nlohmann_json REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(SQLite3 REQUIRED)
 find_package(box2d REQUIRED)
+# Torch at the top level: its imported targets must be visible to every folder that links model.
+find_package(Torch REQUIRED)
 
 include(cmake/socnav_helpers.cmake)
 
