@@ -4,6 +4,7 @@
 #include <set>
 
 #include "scenarios/scenario.h"
+#include "scenarios/vary.h"
 
 namespace socnav::scenarios {
 namespace {
@@ -246,7 +247,10 @@ Scenario scenario_from_value(const Value& doc) {
   s.physics_dt = doc.number("physics_dt", s.physics_dt, 0.001, 0.5);
   s.decision_period = doc.number("decision_period", s.decision_period, s.physics_dt, 60);
   s.stop_on_collision = doc.boolean("stop_on_collision", s.stop_on_collision);
-  if (const Value* v = doc.find("vary")) s.vary = *v;
+  if (const Value* v = doc.find("vary")) {
+    s.vary = *v;
+    expand_vary(s.vary, Value{});  // a malformed vary: block is an error even outside a suite
+  }
   s.resolved = doc;
   check_geometry(s, doc);
   return s;

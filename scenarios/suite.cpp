@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <filesystem>
 
+#include "scenarios/vary.h"
 #include "sim/core/rng.h"
 
 namespace socnav::scenarios {
@@ -53,7 +54,7 @@ std::string EpisodeSpec::key() const {
 Suite load_suite(const std::string& path) {
   Value doc = parse_yaml_file(path);
   if (!doc.is_map()) doc.fail("expected a suite document (a YAML map)");
-  doc.check_keys({"format", "name", "description", "scenarios", "seeds", "policies"});
+  doc.check_keys({"format", "name", "description", "scenarios", "seeds", "policies", "vary"});
   const Value& format = doc.required("format");
   if (format.as_string() != "socnav/suite@1") {
     format.fail("unsupported format '" + format.scalar + "' (expected socnav/suite@1)");
@@ -68,17 +69,24 @@ Suite load_suite(const std::string& path) {
   const Value& pol = doc.required("policies");
   if (!pol.is_list() || pol.list.empty()) pol.fail("expected a list of policy names");
   for (const auto& p : pol.list) policies.push_back(p.as_string());
+  const Value suite_vary = doc.find("vary") ? *doc.find("vary") : Value{};
+  // Order: file, variation, policy, seed — deterministic, so shards and resumes agree.
   for (const auto& file : files) {
     Scenario s = load_scenario(file);  // validates every scenario before anything runs
-    for (const auto& policy : policies) {
-      for (auto seed : seeds) {
-        EpisodeSpec e;
-        e.scenario_file = file;
-        e.scenario_name = s.name;
-        e.overrides = Value::empty_map();
-        e.seed = seed;
-        e.policy = policy;
-        suite.episodes.push_back(std::move(e));
+    for (const auto& variation : expand_vary(s.vary, suite_vary)) {
+      // Validate every variation once (bad key paths, out-of-range values) before running.
+      if (!variation.overrides.map.empty()) scenario_from_value(apply_overrides(s.resolved, variation.overrides));
+      for (const auto& policy : policies) {
+        for (auto seed : seeds) {
+          EpisodeSpec e;
+          e.scenario_file = file;
+          e.scenario_name = s.name;
+          e.variation = variation.label;
+          e.overrides = variation.overrides;
+          e.seed = seed;
+          e.policy = policy;
+          suite.episodes.push_back(std::move(e));
+        }
       }
     }
   }
@@ -88,7 +96,7 @@ Suite load_suite(const std::string& path) {
 Scenario materialise(const EpisodeSpec& episode) {
   Scenario s = load_scenario(episode.scenario_file);
   if (episode.overrides.is_map() && !episode.overrides.map.empty()) {
-    s = scenario_from_value(merge(s.resolved, episode.overrides));
+    s = scenario_from_value(apply_overrides(s.resolved, episode.overrides));
   }
   return s;
 }

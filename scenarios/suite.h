@@ -15,7 +15,7 @@ struct EpisodeSpec {
   std::string scenario_file;   // path as resolved from the suite file
   std::string scenario_name;
   std::string variation;       // "" or a label such as "crowd_density=0.4,speed=1.2"
-  Value overrides;             // key-path overrides applied on top of the scenario (from vary:)
+  Value overrides;             // map key path -> value, applied by path (scenarios/vary.h)
   std::uint64_t seed = 0;
   std::string policy;
   std::string key() const;     // unique id: scenario|variation|seed|policy
@@ -34,6 +34,8 @@ struct Suite {
 //   scenarios: [../canonical/frontal_approach.yaml, ...]   # files or folders, relative to here
 //   seeds: 10            # a count (0..N-1) or a list [3, 7, 11]
 //   policies: [goal-straight, stop]
+//   vary: {robot.max_speed: [0.5, 1.0]}   # optional; crossed with each scenario's own vary:
+// Episodes are ordered scenario file, variation, policy, seed.
 Suite load_suite(const std::string& path);
 
 // The scenario of one episode: the file loaded with the episode's overrides applied.
