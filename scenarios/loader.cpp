@@ -1,10 +1,14 @@
 // Scenario loading: YAML -> Value tree -> extends: merge -> strict, typed Scenario.
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
+#include <memory>
 #include <set>
 
 #include "scenarios/scenario.h"
 #include "scenarios/vary.h"
+#include "sim/core/shortest_path.h"
 
 namespace socnav::scenarios {
 namespace {
@@ -143,19 +147,39 @@ Component parse_component(const Value& v, const std::string& default_type) {
   return c;
 }
 
+constexpr const char* kReactions[] = {"regular", "impassive", "surprised", "scared", "curious",
+                                      "threatening"};
+
 PersonSpec parse_person(const Value& v) {
   PersonSpec p;
   p.where = v.where;
+  if (!v.is_map()) v.fail("expected a person (a map with start, behaviour, ...)");
   v.check_keys({"start", "heading", "behaviour", "reaction", "attributes", "group"});
-  p.start = v.required("start").as_point();
+  p.behaviour = parse_component(v.find("behaviour") ? *v.find("behaviour") : Value{}, "stand");
+  // A replayed person starts where the recorded track starts; everyone else needs a start.
+  if (p.behaviour.type != "replay" || v.has("start")) p.start = v.required("start").as_point();
+  if (std::abs(p.start.x()) > kBig || std::abs(p.start.y()) > kBig) {
+    v.required("start").fail("coordinate out of range");
+  }
   if (const Value* h = v.find("heading")) {
     p.heading = h->as_number(-10, 10);
     p.heading_given = true;
   }
-  p.behaviour = parse_component(v.find("behaviour") ? *v.find("behaviour") : Value{}, "stand");
-  p.reaction = v.string("reaction", p.reaction);
-  if (const Value* a = v.find("attributes")) p.attributes = *a;
-  p.group = static_cast<int>(v.integer("group", -1, -1, 100000));
+  if (const Value* r = v.find("reaction")) {
+    p.reaction = r->as_string();
+    bool known = false;
+    std::string names;
+    for (const char* k : kReactions) {
+      known = known || p.reaction == k;
+      names += (names.empty() ? "" : ", ") + std::string(k);
+    }
+    if (!known) r->fail("unknown reaction '" + p.reaction + "' (expected one of: " + names + ")");
+  }
+  if (const Value* a = v.find("attributes")) {
+    if (!a->is_map()) a->fail("expected a map of attributes");
+    p.attributes = *a;
+  }
+  p.group = static_cast<int>(v.integer("group", -1, 0, 100000));
   return p;
 }
 
@@ -165,13 +189,38 @@ CrowdSpec parse_crowd(const Value& v) {
   if (v.is_null()) return c;
   v.check_keys({"model", "people", "groups", "spawns", "attributes"});
   if (const Value* m = v.find("model")) c.model = parse_component(*m, "simple");
+  if (const Value* g = v.find("groups")) {
+    if (!g->is_list()) g->fail("expected a list of groups");
+    for (const auto& item : g->list) {
+      if (!item.is_map()) item.fail("expected a group (a map with formation, ...)");
+      item.required("formation").as_string();
+    }
+    c.groups = *g;
+  }
   if (const Value* people = v.find("people")) {
     if (!people->is_list()) people->fail("expected a list of people");
-    for (const auto& p : people->list) c.people.push_back(parse_person(p));
+    for (const auto& p : people->list) {
+      c.people.push_back(parse_person(p));
+      int g = c.people.back().group;
+      size_t n = c.groups.is_list() ? c.groups.list.size() : 0;
+      if (g >= 0 && static_cast<size_t>(g) >= n) {
+        p.required("group").fail("group " + std::to_string(g) + " does not exist (crowd.groups has " +
+                                 std::to_string(n) + ")");
+      }
+    }
   }
-  if (const Value* g = v.find("groups")) c.groups = *g;
-  if (const Value* s = v.find("spawns")) c.spawns = *s;
-  if (const Value* a = v.find("attributes")) c.attributes = *a;
+  if (const Value* s = v.find("spawns")) {
+    if (!s->is_list()) s->fail("expected a list of spawn blocks");
+    for (const auto& item : s->list) {
+      if (!item.is_map()) item.fail("expected a spawn block (a map with region, count, ...)");
+      item.required("region");
+    }
+    c.spawns = *s;
+  }
+  if (const Value* a = v.find("attributes")) {
+    if (!a->is_map()) a->fail("expected a map of attribute distributions");
+    c.attributes = *a;
+  }
   return c;
 }
 
@@ -193,16 +242,174 @@ PolicySpec parse_policy(const Value& v) {
   return p;
 }
 
+// ---- Geometry checks: every hand-placed person and the robot start clear of the map and of
+// each other, every goal reachable on the static map (sim::ClearanceGrid). People are checked
+// at the largest radius their attribute distribution allows, so a file valid for one seed is
+// valid for all.
+
+constexpr double kDefaultPersonRadius = 0.25;  // m, the crowd's default (agents/crowd/attributes.cpp)
+
+double largest_radius(const Value* v, double fallback) {
+  if (!v) return fallback;
+  if (v->is_list()) {
+    auto r = v->as_numbers();
+    if (r.size() != 2) v->fail("expected a number or a range [lo, hi]");
+    return std::max(r[0], r[1]);
+  }
+  return v->as_number();
+}
+
+double person_radius(const CrowdSpec& crowd, const PersonSpec& p) {
+  double r = largest_radius(crowd.attributes.find("radius"), kDefaultPersonRadius);
+  return largest_radius(p.attributes.find("radius"), r);
+}
+
+std::string number_text(double x) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.4g", x);
+  return buf;
+}
+
+std::string metres(double x) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.2f m", x);
+  return buf;
+}
+
+// Fails at `where` unless a disc of `radius` at `p` keeps clear of walls and obstacles.
+void check_clear(const sim::StaticMap& map, const sim::Vec2& p, double radius, const Value& where,
+                 const std::string& what) {
+  if (sim::inside_obstacle(p, map)) where.fail(what + " lies inside an obstacle");
+  double d = sim::distance_to_map(p, map);
+  if (d < radius) {
+    where.fail(what + " overlaps a wall or obstacle edge (" + metres(d) + " from it, radius " +
+               metres(radius) + ")");
+  }
+}
+
+// One grid per clearance, built on first use.
+class Grids {
+ public:
+  Grids(const sim::StaticMap& map, std::vector<sim::Vec2> include)
+      : map_(map), include_(std::move(include)) {}
+  const sim::ClearanceGrid& at(double clearance) {
+    for (auto& [c, g] : grids_)
+      if (c == clearance) return *g;
+    grids_.emplace_back(clearance, std::make_unique<sim::ClearanceGrid>(map_, clearance, include_));
+    return *grids_.back().second;
+  }
+
+ private:
+  const sim::StaticMap& map_;
+  std::vector<sim::Vec2> include_;
+  std::vector<std::pair<double, std::unique_ptr<sim::ClearanceGrid>>> grids_;
+};
+
+// A person's route as (point, where it is written) pairs, from their behaviour or group.
+struct RoutePoint {
+  sim::Vec2 p;
+  const Value* where;
+};
+
+std::vector<RoutePoint> waypoint_list(const Value* list) {
+  std::vector<RoutePoint> out;
+  if (!list) return out;
+  if (!list->is_list()) list->fail("expected a list of points [[x, y], ...]");
+  for (const auto& w : list->list) out.push_back({w.as_point(), &w});
+  return out;
+}
+
+void check_route(Grids& grids, const sim::StaticMap& map, sim::Vec2 start, const Value& start_at,
+                 const std::vector<RoutePoint>& route, bool loop, double radius,
+                 const std::string& who) {
+  sim::Vec2 from = start;
+  const Value* from_at = &start_at;
+  std::vector<RoutePoint> legs = route;
+  if (loop && route.size() > 1) legs.push_back(route.front());
+  for (size_t i = 0; i < legs.size(); ++i) {
+    const RoutePoint& to = legs[i];
+    if (i < route.size()) check_clear(map, to.p, radius, *to.where, who + " waypoint");
+    if (!grids.at(radius).reachable(from, to.p)) {
+      to.where->fail("unreachable: no collision-free path on the static map from " +
+                     from_at->path + " for " + who + " (radius " + metres(radius) + ")");
+    }
+    from = to.p;
+    from_at = to.where;
+  }
+}
+
 void check_geometry(const Scenario& s, const Value& doc) {
   const Value& robot = doc.required("robot");
-  auto check_free = [&](const sim::Vec2& p, double radius, const Value& where, const char* what) {
-    if (sim::inside_obstacle(p, s.map)) where.fail(std::string(what) + " lies inside an obstacle");
-    if (sim::distance_to_map(p, s.map) < radius) {
-      where.fail(std::string(what) + " overlaps a wall (closer than its radius)");
+  const Value& robot_start = robot.required("start");
+  const Value& robot_goal = robot.required("goal");
+  const sim::Vec2 start = s.robot.start.position();
+  check_clear(s.map, start, s.robot.radius, robot_start, "robot start");
+  if (sim::inside_obstacle(s.robot.goal, s.map)) robot_goal.fail("robot goal lies inside an obstacle");
+
+  std::vector<sim::Vec2> include{start, s.robot.goal};
+  for (const auto& p : s.crowd.people) include.push_back(p.start);
+  Grids grids(s.map, include);
+  const sim::ClearanceGrid& robot_grid = grids.at(s.robot.radius);
+  if (!robot_grid.point_free(s.robot.goal)) {
+    robot_goal.fail("robot goal is closer than the robot radius (" + metres(s.robot.radius) +
+                    ") to a wall or obstacle: the robot cannot reach it");
+  }
+  if (!robot_grid.reachable(start, s.robot.goal)) {
+    robot_goal.fail("robot goal is unreachable: no collision-free path on the static map from "
+                    "robot.start for a robot of radius " + metres(s.robot.radius));
+  }
+  // A goal the robot cannot reach in time even on the shortest path at full speed.
+  double shortest = sim::shortest_path_length(s.map, start, s.robot.goal, s.robot.radius);
+  if (shortest / s.robot.max_speed > s.time_limit) {
+    const Value* tl = doc.find("time_limit");
+    (tl ? *tl : robot_goal)
+        .fail("time_limit " + number_text(s.time_limit) + " s is too short: the shortest path (" +
+              metres(shortest) + ") takes " + number_text(shortest / s.robot.max_speed) +
+              " s at robot.max_speed (" + number_text(s.robot.max_speed) + " m/s)");
+  }
+
+  const Value* people_list = doc.find("crowd") ? doc.find("crowd")->find("people") : nullptr;
+  const Value* groups = s.crowd.groups.is_list() ? &s.crowd.groups : nullptr;
+  std::vector<double> radii;
+  for (size_t i = 0; i < s.crowd.people.size(); ++i) {
+    const PersonSpec& p = s.crowd.people[i];
+    const Value& pv = people_list->list[i];
+    radii.push_back(person_radius(s.crowd, p));
+    if (p.behaviour.type == "replay") continue;  // starts where its recorded track starts
+    const Value& start_at = pv.required("start");
+    const std::string who = "person " + std::to_string(i);
+    const double r = radii.back();
+    check_clear(s.map, p.start, r, start_at, who);
+    double to_robot = (p.start - start).norm();
+    if (to_robot < r + s.robot.radius) {
+      start_at.fail(who + " overlaps the robot start (" + metres(to_robot) + " apart, radii " +
+                    metres(r) + " + " + metres(s.robot.radius) + ")");
     }
-  };
-  check_free(s.robot.start.position(), s.robot.radius, robot.required("start"), "robot start");
-  check_free(s.robot.goal, 0.0, robot.required("goal"), "robot goal");
+    for (size_t j = 0; j < i; ++j) {
+      if (s.crowd.people[j].behaviour.type == "replay") continue;
+      double d = (p.start - s.crowd.people[j].start).norm();
+      if (d < r + radii[j]) {
+        start_at.fail(who + " overlaps person " + std::to_string(j) + " (" + metres(d) +
+                      " apart, radii " + metres(r) + " + " + metres(radii[j]) + ")");
+      }
+    }
+    // Routes: the person's own waypoints or queue head; a walking group's waypoints.
+    const Value& b = p.behaviour.params;
+    if (p.group >= 0 && groups) {
+      const Value& g = groups->list[static_cast<size_t>(p.group)];
+      if (g.is_map() && g.string("formation", "") == "walk") {
+        check_route(grids, s.map, p.start, start_at, waypoint_list(g.find("waypoints")),
+                    g.find("loop") && g.find("loop")->as_bool(), r, who + " (group " +
+                    std::to_string(p.group) + ")");
+      }
+    } else if (p.behaviour.type == "waypoints") {
+      check_route(grids, s.map, p.start, start_at, waypoint_list(b.find("waypoints")),
+                  b.find("loop") && b.find("loop")->as_bool(), r, who);
+    } else if (p.behaviour.type == "queue" && b.find("head")) {
+      check_route(grids, s.map, p.start, start_at, {{b.find("head")->as_point(), b.find("head")}},
+                  false, r, who + " (queue head)");
+    }
+  }
 }
 
 Value resolve_extends(const Value& doc, const fs::path& dir, std::set<std::string>& chain) {
@@ -222,7 +429,9 @@ Value resolve_extends(const Value& doc, const fs::path& dir, std::set<std::strin
       break;
     }
   }
-  return merge(base, own);
+  Value merged = merge(base, own);
+  merged.where = doc.where;  // errors and source_file name the file that was loaded
+  return merged;
 }
 
 }  // namespace
@@ -246,6 +455,15 @@ Scenario scenario_from_value(const Value& doc) {
   s.time_limit = doc.number("time_limit", s.time_limit, 0.1, 36000);
   s.physics_dt = doc.number("physics_dt", s.physics_dt, 0.001, 0.5);
   s.decision_period = doc.number("decision_period", s.decision_period, s.physics_dt, 60);
+  {
+    double steps = s.decision_period / s.physics_dt;
+    if (std::abs(steps - std::round(steps)) > 1e-6 * steps) {
+      const Value* at = doc.find("decision_period") ? doc.find("decision_period")
+                                                    : doc.find("physics_dt");
+      at->fail("decision_period (" + number_text(s.decision_period) +
+               " s) must be a whole multiple of physics_dt (" + number_text(s.physics_dt) + " s)");
+    }
+  }
   s.stop_on_collision = doc.boolean("stop_on_collision", s.stop_on_collision);
   if (const Value* v = doc.find("vary")) {
     s.vary = *v;

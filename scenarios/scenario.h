@@ -50,7 +50,7 @@ struct PersonSpec {
   Component behaviour;        // e.g. waypoints, wander, stand
   std::string reaction = "regular";  // how the person reacts to the robot (HuNavSim style)
   Value attributes;           // per-person overrides of the crowd attribute distributions
-  int group = -1;             // index into CrowdSpec::groups, -1 when alone
+  int group = -1;             // index into CrowdSpec::groups, -1 when alone (YAML: omit `group`)
   SourceLocation where;
 };
 
@@ -89,5 +89,10 @@ Scenario load_scenario(const std::string& path);
 Scenario load_scenario_text(const std::string& yaml, const std::string& name_for_errors);
 // Builds a Scenario from an already-resolved document (after extends: and vary: overrides).
 Scenario scenario_from_value(const Value& doc);
+// The scenario as a complete document with every default written out (`socnav scenarios
+// show`); loading it again gives the same Scenario. Crowd blocks (model parameters, behaviours,
+// groups, spawns, attribute distributions) are shown as written: their defaults belong to
+// agents/crowd (docs/crowd.md).
+Value scenario_to_value(const Scenario& scenario);
 
 }  // namespace socnav::scenarios
