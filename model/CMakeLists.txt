@@ -12,6 +12,17 @@ if(model_sources)
   socnav_library(model ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(model PUBLIC sim_core nlohmann_json::nlohmann_json torch
                         PRIVATE Threads::Threads)
+  # PNG frames of exported datasets (model/train/png_image.cpp, issue 9).
+  find_package(PNG REQUIRED)
+  target_link_libraries(model PRIVATE PNG::PNG)
+  # io (model/tokenizer*, model/http*): GPT-2 pre-tokeniser regex (PCRE2, UTF + Unicode
+  # properties), SentencePiece models, cpp-httplib for `socnav serve` and the API client, and
+  # OpenCV's codecs for the PNG frames that cross HTTP.
+  find_package(PkgConfig REQUIRED)
+  pkg_check_modules(SOCNAV_MODEL_IO REQUIRED IMPORTED_TARGET libpcre2-8 sentencepiece cpp-httplib)
+  find_package(OpenCV REQUIRED COMPONENTS core imgcodecs)
+  target_link_libraries(model PRIVATE PkgConfig::SOCNAV_MODEL_IO opencv_core opencv_imgcodecs)
+  target_include_directories(model PRIVATE ${OpenCV_INCLUDE_DIRS})
   # Where the embedded default weights live (model/weights/esocialnav-tiny/): resolved from the
   # source tree; SOCNAV_MODEL_DIR in the environment overrides it at run time.
   target_compile_definitions(model PRIVATE SOCNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
