@@ -161,6 +161,7 @@ void Episode::stage_physics(const agents::CrowdCommand& crowd_cmd,
     }
     double speed = p.velocity.norm();
     if (speed > 0.05) p.heading = std::atan2(p.velocity.y(), p.velocity.x());
+    if (crowd_cmd.heading[i]) p.heading = *crowd_cmd.heading[i];  // standing, talking, looking
     constexpr double kStride = 0.7;  // m per half gait cycle
     p.gait_phase = std::fmod(p.gait_phase + (p.position - before).norm() / kStride * M_PI,
                              2.0 * M_PI);

@@ -63,7 +63,8 @@ sim::PersonAttributes sample_attributes(const scenarios::Value& dist,
                                         const scenarios::Value& overrides, sim::Rng& rng) {
   static const std::vector<std::string> kKeys = {
       "radius", "height", "preferred_speed", "shirt", "trousers", "hat", "bag",
-      "hat_probability", "bag_probability"};
+      "hat_probability", "bag_probability",
+      "fov", "vision_range"};  // the last two: perception (reactions.h), not drawn here
   if (!dist.is_null()) dist.check_keys(kKeys);
   if (!overrides.is_null()) overrides.check_keys(kKeys);
   // Draw every value from the distribution first (fixed number of draws per person, so an

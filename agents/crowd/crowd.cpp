@@ -1,34 +1,131 @@
 #include "agents/crowd/crowd.h"
 
 #include <cmath>
+#include <filesystem>
+
+#include "agents/crowd/groups.h"
 
 namespace socnav::agents {
+
+struct Crowd::Person {
+  std::unique_ptr<Behaviour> behaviour;
+  Reaction reaction{ReactionKind::kRegular, {}};
+  int source = -1;  // index into sources_, -1 when not pooled
+};
+
+struct Crowd::Source {
+  std::vector<sim::Vec2> region;
+  std::vector<sim::Vec2> sink;  // empty: people stay
+  double rate = 0.5;            // people per second (Poisson arrivals)
+  scenarios::Component behaviour;
+  std::vector<size_t> pool;     // person indices
+  double next_arrival = 0;      // s
+  sim::Rng rng;
+};
+
+scenarios::Component component_from(const scenarios::Value& v, const std::string& default_type) {
+  scenarios::Component c;
+  c.where = v.where;
+  c.type = default_type;
+  c.params = scenarios::Value::empty_map();
+  c.params.where = v.where;
+  c.params.path = v.path;
+  if (v.is_null()) return c;
+  if (v.is_scalar()) {
+    c.type = v.as_string();
+    return c;
+  }
+  if (!v.is_map()) v.fail("expected a name or a map with 'type'");
+  c.params = v;
+  if (const scenarios::Value* t = v.find("type")) c.type = t->as_string();
+  auto& m = c.params.map;
+  for (auto it = m.begin(); it != m.end(); ++it) {
+    if (it->first == "type") {
+      m.erase(it);
+      break;
+    }
+  }
+  return c;
+}
+
+namespace {
+
+std::vector<sim::Vec2> region_of(const scenarios::Value& v) {
+  auto points = v.as_points();
+  if (points.size() < 3) v.fail("expected a polygon of at least 3 points");
+  if (polygon_area(points) < 1e-6) v.fail("the polygon has no area");
+  return points;
+}
+
+sim::Vec2 centroid(const std::vector<sim::Vec2>& poly) {
+  sim::Vec2 c(0, 0);
+  for (const auto& p : poly) c += p;
+  return c / static_cast<double>(poly.size());
+}
+
+// Where a new person first looks: the first waypoint when there is one, else the robot.
+double initial_heading(const scenarios::Component& behaviour, sim::Vec2 start, sim::Vec2 robot) {
+  sim::Vec2 look = robot;
+  if (const auto* w = behaviour.params.find("waypoints"); w && w->is_list() && !w->list.empty()) {
+    look = w->list.front().as_point();
+  } else if (const auto* h = behaviour.params.find("head"); h && behaviour.type == "queue") {
+    look = h->as_point();
+  }
+  sim::Vec2 d = look - start;
+  return d.norm() > 1e-9 ? std::atan2(d.y(), d.x()) : 0.0;
+}
+
+}  // namespace
 
 Crowd::Crowd(const scenarios::Scenario& scenario, std::uint64_t seed)
     : scenario_(scenario), rng_(sim::derive_seed(seed, "crowd")) {
   sim::Rng attribute_rng(sim::derive_seed(seed, "attributes"));
-  const auto& people = scenario.crowd.people;
-  for (size_t i = 0; i < people.size(); ++i) {
-    const auto& spec = people[i];
-    attributes_.push_back(sample_attributes(scenario.crowd.attributes, spec.attributes,
-                                            attribute_rng));
-    behaviours_.push_back(make_behaviour(spec));
-    sim::PersonState p;
-    p.id = static_cast<int>(i);
-    p.position = spec.start;
-    p.heading = spec.heading;
-    if (!spec.heading_given) {
-      // Face the first waypoint when one is given, else the robot.
-      sim::Vec2 look = scenario.robot.start.position();
-      if (const auto* w = spec.behaviour.params.find("waypoints"); w && !w->list.empty()) {
-        look = w->list.front().as_point();
+  for (const auto& spec : scenario.crowd.people) {
+    if (spec.group >= 0) {
+      const scenarios::Value& groups = scenario.crowd.groups;
+      size_t count = groups.is_list() ? groups.list.size() : 0;
+      if (static_cast<size_t>(spec.group) >= count) {
+        throw InputError(spec.where, "group " + std::to_string(spec.group) +
+                                         " does not exist (crowd.groups has " +
+                                         std::to_string(count) + ")");
       }
-      sim::Vec2 d = look - spec.start;
-      if (d.norm() > 1e-9) p.heading = std::atan2(d.y(), d.x());
     }
-    p.group = spec.group;
-    initial_.push_back(p);
+    add_person(spec.behaviour, spec.reaction, spec.where, spec.attributes, spec.start,
+               spec.heading_given ? std::optional<double>(spec.heading) : std::nullopt,
+               spec.group, attribute_rng);
   }
+
+  // Group formations replace their members' behaviours.
+  const scenarios::Value& groups = scenario.crowd.groups;
+  if (!groups.is_null() && !groups.is_list()) groups.fail("expected a list of groups");
+  for (size_t g = 0; g < groups.list.size(); ++g) {
+    std::vector<size_t> members;
+    std::vector<sim::Vec2> starts;
+    for (size_t i = 0; i < scenario.crowd.people.size(); ++i) {
+      if (scenario.crowd.people[i].group == static_cast<int>(g)) {
+        members.push_back(i);
+        starts.push_back(scenario.crowd.people[i].start);
+      }
+    }
+    GroupPlan plan = make_group(groups.list[g], members, starts);
+    double widest = 0;
+    for (size_t k = 0; k < members.size(); ++k) {
+      people_[members[k]].behaviour = std::move(plan.behaviours[k]);
+      if (!scenario.crowd.people[members[k]].heading_given) initial_[members[k]].heading = plan.headings[k];
+      widest = std::max(widest, attributes_[members[k]].radius);
+    }
+    if (plan.o_space && !members.empty()) {
+      CrowdAgent zone;
+      zone.is_zone = true;
+      zone.group = static_cast<int>(g);
+      zone.position = plan.o_space->centre;
+      zone.radius = std::max(0.1, plan.o_space->radius - widest - 0.05);
+      zone.max_speed = 0;
+      zones_.push_back(zone);
+    }
+  }
+
+  add_spawns(seed, attribute_rng);
   model_ = make_crowd_model(scenario.crowd.model, scenario.map);
 }
 
@@ -36,38 +133,222 @@ Crowd::~Crowd() = default;
 
 bool Crowd::kinematic() const { return model_->kinematic(); }
 
+void Crowd::add_person(const scenarios::Component& behaviour, const std::string& reaction,
+                       const SourceLocation& where, const scenarios::Value& overrides,
+                       sim::Vec2 start, std::optional<double> heading, int group,
+                       sim::Rng& attribute_rng, const sim::PersonAttributes* drawn) {
+  const size_t index = people_.size();
+  attributes_.push_back(drawn ? *drawn
+                              : sample_attributes(scenario_.crowd.attributes, overrides,
+                                                  attribute_rng));
+  BehaviourSetup setup;
+  setup.base_dir = std::filesystem::path(scenario_.source_file).parent_path().string();
+  setup.person_radius = attributes_.back().radius;
+  setup.shared = &shared_;
+  setup.track_cache = &tracks_;
+  Person person;
+  person.behaviour = make_behaviour(behaviour, setup);
+  person.reaction = Reaction(parse_reaction(reaction, where),
+                             perception_from(scenario_.crowd.attributes, overrides));
+  people_.push_back(std::move(person));
+
+  sim::PersonState p;
+  p.id = static_cast<int>(index);
+  p.position = start;
+  if (auto s = behaviour_start(behaviour, setup)) {
+    p.position = s->position;
+    p.active = s->active;
+  }
+  p.heading = heading ? *heading
+                      : initial_heading(behaviour, p.position, scenario_.robot.start.position());
+  p.group = group;
+  initial_.push_back(p);
+}
+
+void Crowd::add_spawns(std::uint64_t seed, sim::Rng& attribute_rng) {
+  const scenarios::Value& spawns = scenario_.crowd.spawns;
+  if (spawns.is_null()) return;
+  if (!spawns.is_list()) spawns.fail("expected a list of spawn blocks");
+  sim::Rng place_rng(sim::derive_seed(seed, "crowd/spawn"));
+  // Everyone placed so far (and the robot) must stay clear of new people.
+  std::vector<Disc> placed;
+  placed.push_back({scenario_.robot.start.position(), scenario_.robot.radius});
+  for (size_t i = 0; i < initial_.size(); ++i) placed.push_back({initial_[i].position, attributes_[i].radius});
+
+  for (size_t k = 0; k < spawns.list.size(); ++k) {
+    const scenarios::Value& s = spawns.list[k];
+    if (!s.is_map()) s.fail("expected a spawn block {region: ..., count: N} or {type: source, ...}");
+    const std::string type = s.string("type", "region");
+    const std::vector<sim::Vec2> region = region_of(s.required("region"));
+    const scenarios::Value* b = s.find("behaviour");
+    scenarios::Component behaviour = component_from(b ? *b : scenarios::Value{}, "stand");
+    const std::string reaction = s.string("reaction", "regular");
+    scenarios::Value overrides;
+    if (const scenarios::Value* a = s.find("attributes")) overrides = *a;
+    if (behaviour.type == "wander" && !behaviour.params.has("region")) {
+      // A spawn's wanderers roam the spawn region.
+      scenarios::Value r = s.required("region");
+      r.path = behaviour.params.path + ".region";
+      behaviour.params.map.emplace_back("region", r);
+    }
+
+    if (type == "region") {
+      s.check_keys({"type", "region", "count", "density", "behaviour", "reaction", "attributes"});
+      if (s.has("count") == s.has("density")) s.fail("give exactly one of 'count' and 'density'");
+      long long count = s.has("count")
+                            ? s.integer("count", 0, 0, 100000)
+                            : std::llround(s.number("density", 0, 0, 10) * polygon_area(region));
+      for (long long n = 0; n < count; ++n) {
+        sim::PersonAttributes probe =
+            sample_attributes(scenario_.crowd.attributes, overrides, attribute_rng);
+        auto spot = sample_free_point(region, probe.radius, scenario_.map, placed, place_rng, 500);
+        if (!spot) {
+          s.required("region").fail("could not place person " + std::to_string(n + 1) + " of " +
+                                    std::to_string(count) +
+                                    " without overlap: the region is too small or too crowded");
+        }
+        add_person(behaviour, reaction, s.where, overrides, *spot, std::nullopt, -1, attribute_rng,
+                   &probe);
+        placed.push_back({*spot, probe.radius});
+      }
+    } else if (type == "source") {
+      s.check_keys({"type", "region", "rate", "max", "behaviour", "sink", "reaction", "attributes"});
+      Source src;
+      src.region = region;
+      src.rate = s.number("rate", 0.5, 1e-6, 1000);
+      if (const scenarios::Value* sink = s.find("sink")) src.sink = region_of(*sink);
+      if (!b && !src.sink.empty()) {
+        // By default a source's people walk to its sink.
+        scenarios::Value wp = scenarios::Value::empty_map();
+        behaviour = component_from(wp, "waypoints");
+        scenarios::Value list;
+        list.kind = scenarios::Value::Kind::kList;
+        const sim::Vec2 c = centroid(src.sink);
+        for (double x : {c.x(), c.y()}) {
+          scenarios::Value n;
+          n.kind = scenarios::Value::Kind::kScalar;
+          n.scalar = std::to_string(x);
+          list.list.push_back(n);
+        }
+        scenarios::Value points;
+        points.kind = scenarios::Value::Kind::kList;
+        points.list.push_back(list);
+        behaviour.params.map.emplace_back("waypoints", points);
+      }
+      src.behaviour = behaviour;
+      src.rng = sim::Rng(sim::derive_seed(seed, "crowd/source/" + std::to_string(k)));
+      src.next_arrival = 0;  // the first person appears at once
+      const long long max = s.integer("max", 20, 1, 10000);
+      const sim::Vec2 parked = centroid(region);
+      for (long long n = 0; n < max; ++n) {
+        src.pool.push_back(people_.size());
+        add_person(behaviour, reaction, s.where, overrides, parked, std::nullopt, -1, attribute_rng);
+        people_.back().source = static_cast<int>(sources_.size());
+        initial_.back().active = false;
+      }
+      sources_.push_back(std::move(src));
+    } else {
+      s.required("type").fail("unknown spawn type '" + type + "' (known: region, source)");
+    }
+  }
+}
+
+void Crowd::run_sources(const sim::Snapshot& snap, CrowdCommand& cmd, std::vector<bool>& fresh) {
+  for (auto& src : sources_) {
+    // Sinks remove the people who reached them; their slots become free again.
+    for (size_t i : src.pool) {
+      if (snap.people[i].active && !src.sink.empty() &&
+          sim::point_in_polygon(snap.people[i].position, src.sink)) {
+        cmd.active[i] = false;
+      }
+    }
+    while (snap.t + 1e-9 >= src.next_arrival) {
+      size_t slot = src.pool.size();
+      for (size_t k = 0; k < src.pool.size() && slot == src.pool.size(); ++k)
+        if (!cmd.active[src.pool[k]]) slot = k;
+      if (slot == src.pool.size()) break;  // all out: wait for a free slot
+      std::vector<Disc> others{{snap.robot.pose.position(), snap.robot.radius}};
+      for (size_t j = 0; j < snap.people.size(); ++j)
+        if (cmd.active[j]) others.push_back({snap.people[j].position, attributes_[j].radius});
+      const size_t i = src.pool[slot];
+      auto spot = sample_free_point(src.region, attributes_[i].radius, scenario_.map, others, src.rng, 30);
+      if (!spot) break;  // no room now: try again next step
+      BehaviourSetup setup;
+      setup.base_dir = std::filesystem::path(scenario_.source_file).parent_path().string();
+      setup.person_radius = attributes_[i].radius;
+      setup.shared = &shared_;
+      setup.track_cache = &tracks_;
+      people_[i].behaviour = make_behaviour(src.behaviour, setup);  // fresh state per visit
+      cmd.active[i] = true;
+      cmd.teleport[i] = *spot;
+      cmd.velocity[i] = sim::Vec2(0, 0);
+      cmd.heading[i] = initial_heading(src.behaviour, *spot, snap.robot.pose.position());
+      fresh[i] = true;
+      src.next_arrival += -std::log(1.0 - src.rng.uniform()) / src.rate;
+    }
+  }
+}
+
 CrowdCommand Crowd::step(const sim::Snapshot& snapshot, double dt) {
   const size_t n = snapshot.people.size();
-  BehaviourContext ctx{snapshot, scenario_.map, dt, rng_};
-  std::vector<CrowdAgent> agents(n + 1);
+  CrowdCommand cmd;
+  cmd.velocity.assign(n, sim::Vec2(0, 0));
+  cmd.active.resize(n);
+  cmd.teleport.assign(n, std::nullopt);
+  cmd.heading.assign(n, std::nullopt);
+  for (size_t i = 0; i < n; ++i) cmd.active[i] = snapshot.people[i].active;
+  std::vector<bool> fresh(n, false);
+  run_sources(snapshot, cmd, fresh);
+
+  std::vector<Intent> intents(n);
+  agents_.assign(n + 1 + zones_.size(), CrowdAgent{});
   for (size_t i = 0; i < n; ++i) {
-    const auto& p = snapshot.people[i];
-    CrowdAgent& a = agents[i];
+    const sim::PersonState& p = snapshot.people[i];
+    CrowdAgent& a = agents_[i];
     a.position = p.position;
     a.velocity = p.velocity;
     a.radius = attributes_[i].radius;
     a.max_speed = std::max(0.1, 1.5 * attributes_[i].preferred_speed);
+    a.preferred_speed = attributes_[i].preferred_speed;
     a.group = p.group;
-    a.active = p.active;
-    a.preferred_velocity =
-        p.active ? behaviours_[i]->preferred_velocity(p, attributes_[i], ctx) : sim::Vec2(0, 0);
+    a.ignores_robot = people_[i].reaction.ignores_robot();
+    // Pooled people are asked only while present; everyone else always (replay decides itself
+    // when its person is present).
+    const bool ask = !fresh[i] && (people_[i].source < 0 || (p.active && cmd.active[i]));
+    a.active = ask && p.active;
+    if (!ask) continue;
+    BehaviourContext ctx{snapshot, scenario_.map, dt, rng_, i};
+    Intent& in = intents[i];
+    in = people_[i].behaviour->intent(p, attributes_[i], ctx);
+    people_[i].reaction.apply(p, attributes_[i], snapshot.robot, scenario_.map, snapshot.t, in);
+    cmd.active[i] = in.active;
+    a.preferred_velocity = in.active ? in.velocity : sim::Vec2(0, 0);
   }
-  CrowdAgent& robot = agents[n];  // others avoid the robot; it is never moved by the crowd
+  CrowdAgent& robot = agents_[n];  // others avoid the robot; it is never moved by the crowd
   robot.is_robot = true;
   robot.position = snapshot.robot.pose.position();
   robot.velocity = snapshot.robot.v * sim::Vec2(std::cos(snapshot.robot.pose.theta),
                                                 std::sin(snapshot.robot.pose.theta));
   robot.radius = snapshot.robot.radius;
+  for (size_t z = 0; z < zones_.size(); ++z) agents_[n + 1 + z] = zones_[z];
 
-  std::vector<sim::Vec2> velocities;
-  model_->compute(agents, dt, velocities);
+  model_->compute(agents_, dt, velocities_);
 
-  CrowdCommand cmd;
-  cmd.velocity.assign(velocities.begin(), velocities.begin() + n);
-  cmd.active.resize(n);
-  cmd.teleport.resize(n);
   for (size_t i = 0; i < n; ++i) {
-    cmd.active[i] = snapshot.people[i].active;
+    if (fresh[i]) continue;  // spawned this step: placed by run_sources
+    const Intent& in = intents[i];
+    cmd.heading[i] = in.heading;
+    if (!cmd.active[i] || !agents_[i].active) {
+      cmd.velocity[i] = sim::Vec2(0, 0);
+      if (in.teleport && cmd.active[i]) cmd.teleport[i] = in.teleport;
+      continue;
+    }
+    if (in.teleport) {  // replay: the track, not the crowd model
+      cmd.teleport[i] = in.teleport;
+      cmd.velocity[i] = in.velocity;
+      continue;
+    }
+    cmd.velocity[i] = velocities_[i];
     if (model_->kinematic()) cmd.teleport[i] = snapshot.people[i].position + dt * cmd.velocity[i];
   }
   return cmd;

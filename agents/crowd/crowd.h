@@ -1,13 +1,19 @@
 #pragma once
-// The crowd of one episode: attributes, behaviours and the crowd model behind one object that
-// the episode runner steps. Built from the immutable Scenario and the episode seed; all of its
-// randomness comes from its own seeded stream.
+// The crowd of one episode: attributes, behaviours, reactions, groups, spawns, sources and sinks
+// and the crowd model behind one object that the episode runner steps. Built from the immutable
+// Scenario and the episode seed; all of its randomness comes from its own seeded streams.
+//
+// People, in index order: those placed by hand (`crowd.people`), then those of `crowd.spawns`
+// count/density blocks, then the pre-allocated pools of `type: source` blocks (inactive until a
+// source activates them; a sink deactivates them and frees the slot).
+#include <map>
 #include <memory>
 #include <optional>
 #include <vector>
 
 #include "agents/crowd/behaviour.h"
 #include "agents/crowd/crowd_model.h"
+#include "agents/crowd/reactions.h"
 #include "scenarios/scenario.h"
 #include "sim/core/rng.h"
 #include "sim/core/types.h"
@@ -19,6 +25,7 @@ struct CrowdCommand {
   std::vector<sim::Vec2> velocity;                 // m/s
   std::vector<bool> active;                        // present in the world
   std::vector<std::optional<sim::Vec2>> teleport;  // set position directly (kinematic, spawn)
+  std::vector<std::optional<double>> heading;      // rad, face this way (else: along velocity)
 };
 
 class Crowd {
@@ -35,16 +42,34 @@ class Crowd {
   CrowdCommand step(const sim::Snapshot& snapshot, double dt);
 
  private:
+  struct Source;
+  struct Person;
+  void add_person(const scenarios::Component& behaviour, const std::string& reaction,
+                  const SourceLocation& where, const scenarios::Value& attribute_overrides,
+                  sim::Vec2 start, std::optional<double> heading, int group,
+                  sim::Rng& attribute_rng, const sim::PersonAttributes* drawn = nullptr);
+  void add_spawns(std::uint64_t seed, sim::Rng& attribute_rng);
+  void run_sources(const sim::Snapshot& snapshot, CrowdCommand& cmd, std::vector<bool>& fresh);
+
   const scenarios::Scenario& scenario_;
   sim::Rng rng_;
   std::vector<sim::PersonAttributes> attributes_;
   std::vector<sim::PersonState> initial_;
-  std::vector<std::unique_ptr<Behaviour>> behaviours_;
+  std::vector<Person> people_;
+  std::vector<Source> sources_;
+  std::vector<CrowdAgent> zones_;  // conversation o-spaces
+  std::map<std::string, std::shared_ptr<void>> shared_;
+  std::map<std::string, std::shared_ptr<const Tracks>> tracks_;
   std::unique_ptr<CrowdModel> model_;
+  std::vector<CrowdAgent> agents_;  // scratch, reused every step
+  std::vector<sim::Vec2> velocities_;
 };
 
 // Samples one person's attributes from the crowd's distributions and the person's overrides.
 sim::PersonAttributes sample_attributes(const scenarios::Value& crowd_distributions,
                                         const scenarios::Value& overrides, sim::Rng& rng);
+
+// A behaviour block written as a bare name or a map with `type` (scenarios' own rule).
+scenarios::Component component_from(const scenarios::Value& v, const std::string& default_type);
 
 }  // namespace socnav::agents

@@ -4,7 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "agents/crowd/crowd_model.h"
+#include "agents/crowd/models.h"
 
 namespace socnav::agents {
 namespace {
@@ -14,15 +14,19 @@ class SimpleModel : public CrowdModel {
   SimpleModel(const sim::StaticMap& map, double range, double strength)
       : segments_(map.collision_segments()), range_(range), strength_(strength) {}
 
-  void compute(const std::vector<CrowdAgent>& agents, double,
+  void compute(const std::vector<CrowdAgent>& agents, double dt,
                std::vector<sim::Vec2>& out) override {
     out.assign(agents.size(), sim::Vec2(0, 0));
-    for (size_t i = 0; i < agents.size(); ++i) {
+    for (size_t i = 0; i < agents.size(); ++i)
+      if (is_moved(agents[i])) out[i] = velocity_for(agents, i, dt);
+  }
+
+  sim::Vec2 velocity_for(const std::vector<CrowdAgent>& agents, size_t i, double) override {
+    {
       const CrowdAgent& a = agents[i];
-      if (!a.active || a.is_robot) continue;
       sim::Vec2 v = a.preferred_velocity;
       for (size_t j = 0; j < agents.size(); ++j) {
-        if (j == i || !agents[j].active) continue;
+        if (j == i || !perceives(a, agents[j])) continue;
         sim::Vec2 d = a.position - agents[j].position;
         double gap = d.norm() - a.radius - agents[j].radius;
         if (gap < range_ && d.norm() > 1e-9) {
@@ -47,7 +51,7 @@ class SimpleModel : public CrowdModel {
       }
       double speed = v.norm();
       if (speed > a.max_speed) v *= a.max_speed / speed;
-      out[i] = v;
+      return v;
     }
   }
 
@@ -58,18 +62,11 @@ class SimpleModel : public CrowdModel {
 
 }  // namespace
 
-std::vector<std::string> crowd_model_names() { return {"simple"}; }
-
-std::unique_ptr<CrowdModel> make_crowd_model(const scenarios::Component& spec,
-                                             const sim::StaticMap& map) {
-  if (spec.type == "simple") {
-    spec.params.check_keys({"range", "strength"});
-    return std::make_unique<SimpleModel>(map, spec.params.number("range", 1.0, 0.01, 10),
-                                         spec.params.number("strength", 0.8, 0, 10));
-  }
-  std::string known;
-  for (const auto& n : crowd_model_names()) known += (known.empty() ? "" : ", ") + n;
-  throw InputError(spec.where, "unknown crowd model '" + spec.type + "' (known: " + known + ")");
+std::unique_ptr<CrowdModel> make_simple_model(const scenarios::Component& spec,
+                                              const sim::StaticMap& map) {
+  spec.params.check_keys({"range", "strength"});
+  return std::make_unique<SimpleModel>(map, spec.params.number("range", 1.0, 0.01, 10),
+                                       spec.params.number("strength", 0.8, 0, 10));
 }
 
 }  // namespace socnav::agents
