@@ -19,10 +19,24 @@ if(model_sources)
   # properties), SentencePiece models, cpp-httplib for `socnav serve` and the API client, and
   # OpenCV's codecs for the PNG frames that cross HTTP.
   find_package(PkgConfig REQUIRED)
-  pkg_check_modules(SOCNAV_MODEL_IO REQUIRED IMPORTED_TARGET libpcre2-8 sentencepiece cpp-httplib)
+  pkg_check_modules(SOCNAV_MODEL_IO REQUIRED IMPORTED_TARGET libpcre2-8 cpp-httplib)
   find_package(OpenCV REQUIRED COMPONENTS core imgcodecs)
   target_link_libraries(model PRIVATE PkgConfig::SOCNAV_MODEL_IO opencv_core opencv_imgcodecs)
   target_include_directories(model PRIVATE ${OpenCV_INCLUDE_DIRS})
+  # SentencePiece lives in its own dlmopen()ed module: libsentencepiece embeds a protobuf-lite
+  # copy that crashes any process also loading libtorch's libprotobuf (spm_shim.h).
+  get_target_property(model_io_sources model SOURCES)
+  list(FILTER model_io_sources EXCLUDE REGEX "/tokenizer_spm_shim/")
+  set_property(TARGET model PROPERTY SOURCES ${model_io_sources})
+  pkg_check_modules(SOCNAV_SENTENCEPIECE REQUIRED IMPORTED_TARGET sentencepiece)
+  add_library(socnav_sentencepiece MODULE tokenizer_spm_shim/spm_shim.cpp)
+  target_include_directories(socnav_sentencepiece PRIVATE ${PROJECT_SOURCE_DIR})
+  target_link_libraries(socnav_sentencepiece PRIVATE PkgConfig::SOCNAV_SENTENCEPIECE)
+  set_target_properties(socnav_sentencepiece PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+  add_dependencies(model socnav_sentencepiece)
+  set_source_files_properties(tokenizer_sentencepiece.cpp PROPERTIES COMPILE_DEFINITIONS
+                              "SOCNAV_SPM_SHIM_PATH=\"$<TARGET_FILE:socnav_sentencepiece>\"")
+  target_link_libraries(model PRIVATE ${CMAKE_DL_LIBS})
   # Where the embedded default weights live (model/weights/esocialnav-tiny/): resolved from the
   # source tree; SOCNAV_MODEL_DIR in the environment overrides it at run time.
   target_compile_definitions(model PRIVATE SOCNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
