@@ -1,0 +1,175 @@
+// Dataset export: the files are in the reference formats (LLaVA conversations, DPO turns, eval
+// questions), splits add up, the frames decode, and the same seed gives the same bytes.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "agents/action.h"
+#include "model/train/png_image.h"
+#include "scenarios/suite.h"
+#include "sim/dataset/exporter.h"
+
+namespace socnav::sim::dataset {
+namespace {
+
+namespace fs = std::filesystem;
+
+const std::string kFrontal =
+    std::string(SOCNAV_SOURCE_DIR) + "/scenarios/canonical/frontal_approach.yaml";
+
+scenarios::Suite frontal_suite(int seeds) {
+  scenarios::Suite suite;
+  suite.name = "frontal";
+  suite.source_file = kFrontal;
+  for (int s = 0; s < seeds; ++s) {
+    scenarios::EpisodeSpec e;
+    e.scenario_file = kFrontal;
+    e.scenario_name = "frontal_approach";
+    e.seed = static_cast<std::uint64_t>(s);
+    suite.episodes.push_back(e);
+  }
+  return suite;
+}
+
+// A small deterministic frame: background by time, a block per person at its bearing. Stands in
+// for the OSMesa renderer in this test only (the exporter just writes what it is given).
+DatasetFrame blocks(const Snapshot& snap, const scenarios::Scenario&) {
+  DatasetFrame f;
+  f.rgb.width = 32;
+  f.rgb.height = 24;
+  f.rgb.rgb.assign(32 * 24 * 3, static_cast<unsigned char>(static_cast<int>(snap.t * 10) % 200));
+  for (size_t i = 0; i < snap.people.size(); ++i) {
+    Vec2 rel = snap.people[i].position - snap.robot.pose.position();
+    int x = std::clamp(static_cast<int>(16 - 16 * std::atan2(rel.y(), rel.x())), 0, 31);
+    for (int y = 8; y < 16; ++y) f.rgb.rgb[(y * 32 + x) * 3] = snap.attributes[i].shirt.r;
+  }
+  return f;
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+ExportOptions options(const std::string& dir) {
+  ExportOptions o;
+  o.out_dir = dir;
+  o.samples = 12;
+  o.split = 0.75;
+  o.seed = 4;
+  o.stride = 3;
+  o.max_per_episode = 3;
+  o.teacher = "goal-straight";
+  return o;
+}
+
+TEST(Exporter, FilesAreInTheReferenceFormats) {
+  const std::string dir = ::testing::TempDir() + "/socnav_dataset_format";
+  fs::remove_all(dir);
+  long last_progress = 0;
+  ExportSummary s = export_dataset(frontal_suite(3), options(dir), blocks,
+                                   [&](long done) { last_progress = done; });
+  EXPECT_EQ(last_progress, 12);
+  EXPECT_EQ(s.train + s.test, 12);
+  EXPECT_EQ(s.test, 3);  // whole episodes of 3 frames: one test episode in four
+  EXPECT_EQ(s.teacher, "goal-straight");
+  EXPECT_EQ(s.visibility_source, "geometry");
+
+  auto sft = nlohmann::json::parse(slurp(fs::path(dir) / "sft.json"));
+  ASSERT_TRUE(sft.is_array());
+  ASSERT_EQ(sft.size(), static_cast<size_t>(s.train));
+  for (const auto& e : sft) {
+    ASSERT_EQ(e.size(), 3u);
+    ASSERT_TRUE(e["id"].is_string());
+    ASSERT_TRUE(e["image"].is_string());
+    auto image = model::train::read_png((fs::path(dir) / e["image"].get<std::string>()).string());
+    EXPECT_EQ(image.width, 32);
+    const auto& conv = e["conversations"];
+    ASSERT_EQ(conv.size(), 10u);
+    for (size_t i = 0; i < conv.size(); ++i) {
+      EXPECT_EQ(conv[i]["from"], i % 2 == 0 ? "human" : "gpt");
+      EXPECT_EQ(conv[i].size(), 2u);
+    }
+    EXPECT_EQ(conv[0]["value"], "<image>\nWhat do you perceive from the image?");
+    EXPECT_EQ(conv[6]["value"], "What should the robot do?");
+    EXPECT_TRUE(agents::parse_action(conv[7]["value"].get<std::string>()).ok);
+  }
+  auto dpo = nlohmann::json::parse(slurp(fs::path(dir) / "dpo.json"));
+  ASSERT_EQ(dpo.size(), static_cast<size_t>(s.train));
+  for (const auto& e : dpo) {
+    ASSERT_EQ(e.size(), 3u);
+    ASSERT_EQ(e["turns"].size(), 1u);
+    const auto& t = e["turns"][0];
+    EXPECT_EQ(t.size(), 3u);
+    EXPECT_EQ(t["human"], "<image>\nWhat should the robot do?");
+    EXPECT_NE(t["chosen"], t["rejected"]);
+  }
+  std::istringstream eval(slurp(fs::path(dir) / "eval.jsonl"));
+  std::string line;
+  long lines = 0;
+  while (std::getline(eval, line)) {
+    auto q = nlohmann::json::parse(line);
+    EXPECT_EQ(q.size(), 3u);
+    EXPECT_TRUE(q["question_id"].is_string());
+    EXPECT_TRUE(q["image"].is_string());
+    EXPECT_TRUE(q["text"].is_string());
+    ++lines;
+  }
+  EXPECT_EQ(lines, 5 * s.test);
+  auto test = nlohmann::json::parse(slurp(fs::path(dir) / "test.json"));
+  EXPECT_EQ(test.size(), static_cast<size_t>(s.test));
+  auto manifest = nlohmann::json::parse(slurp(fs::path(dir) / "dataset.json"));
+  EXPECT_EQ(manifest["train"], s.train);
+  EXPECT_EQ(manifest["questions"].size(), 5u);
+  fs::remove_all(dir);
+}
+
+TEST(Exporter, SameSeedSameBytesOtherSeedOtherData) {
+  const std::string a = ::testing::TempDir() + "/socnav_dataset_a";
+  const std::string b = ::testing::TempDir() + "/socnav_dataset_b";
+  const std::string c = ::testing::TempDir() + "/socnav_dataset_c";
+  for (const auto& d : {a, b, c}) fs::remove_all(d);
+  export_dataset(frontal_suite(2), options(a), blocks);
+  export_dataset(frontal_suite(2), options(b), blocks);
+  ExportOptions other = options(c);
+  other.seed = 5;
+  export_dataset(frontal_suite(2), other, blocks);
+  for (const char* f : {"sft.json", "dpo.json", "eval.jsonl", "test.json", "samples.jsonl",
+                        "dataset.json", "images/000000.png", "images/000011.png"}) {
+    EXPECT_EQ(slurp(fs::path(a) / f), slurp(fs::path(b) / f)) << f;
+  }
+  EXPECT_NE(slurp(fs::path(a) / "samples.jsonl"), slurp(fs::path(c) / "samples.jsonl"));
+  // Re-exporting into an earlier export replaces it; a foreign non-empty folder is refused.
+  ExportOptions fewer = options(a);
+  fewer.samples = 4;
+  export_dataset(frontal_suite(2), fewer, blocks);
+  EXPECT_FALSE(fs::exists(fs::path(a) / "images/000011.png"));
+  fs::remove(fs::path(c) / "dataset.json");
+  EXPECT_THROW(export_dataset(frontal_suite(2), options(c), blocks), std::invalid_argument);
+  for (const auto& d : {a, b, c}) fs::remove_all(d);
+}
+
+TEST(Exporter, BadOptionsAreRejected) {
+  const std::string dir = ::testing::TempDir() + "/socnav_dataset_bad";
+  fs::remove_all(dir);
+  ExportOptions o = options(dir);
+  o.samples = 0;
+  EXPECT_THROW(export_dataset(frontal_suite(1), o, blocks), std::invalid_argument);
+  o = options(dir);
+  o.split = 1.5;
+  EXPECT_THROW(export_dataset(frontal_suite(1), o, blocks), std::invalid_argument);
+  o = options(dir);
+  EXPECT_THROW(export_dataset(frontal_suite(1), o, DatasetRenderer{}), std::invalid_argument);
+  o.teacher = "no-such-policy";
+  EXPECT_THROW(export_dataset(frontal_suite(1), o, blocks), std::invalid_argument);
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace socnav::sim::dataset
