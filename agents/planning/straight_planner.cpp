@@ -2,6 +2,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "agents/planning/maneuver.h"
+#include "agents/planning/ompl_planner.h"
 #include "agents/planning/planner.h"
 
 namespace socnav::agents {
@@ -84,35 +86,58 @@ const char* to_string(PlanStatus s) {
 
 Trajectory hold_trajectory(const PlanRequest& r) {
   Trajectory t;
-  for (double dt : {0.0, r.horizon}) t.points.push_back({r.t + dt, r.robot.pose, 0.0, 0.0});
+  const sim::Pose2& p = r.robot.pose;
+  double v0 = r.robot.v;
+  double a = std::max(1e-3, r.limits.max_acceleration);
+  double stop_time = std::abs(v0) / a;
+  if (stop_time > 1e-6) {
+    // Brake along the current heading at the deceleration limit.
+    double sign = v0 > 0 ? 1.0 : -1.0;
+    const int steps = std::max(2, static_cast<int>(std::ceil(stop_time / 0.1)));
+    for (int i = 0; i <= steps; ++i) {
+      double dt = stop_time * i / steps;
+      double s = v0 * dt - sign * 0.5 * a * dt * dt;
+      t.points.push_back({r.t + dt, {p.x + s * std::cos(p.theta), p.y + s * std::sin(p.theta), p.theta},
+                          v0 - sign * a * dt, 0.0});
+    }
+    t.points.back().v = 0;
+  } else {
+    t.points.push_back({r.t, p, 0.0, 0.0});
+  }
+  TrajectoryPoint last = t.points.back();
+  last.t = std::max(last.t + 1e-3, r.t + r.horizon);
+  t.points.push_back(last);
   return t;
 }
 
 sim::Vec2 action_subgoal(const PlanRequest& r) {
-  sim::Vec2 pos = r.robot.pose.position();
-  sim::Vec2 to_goal = r.goal - pos;
-  double base = to_goal.norm() > 1e-6 ? std::atan2(to_goal.y(), to_goal.x()) : r.robot.pose.theta;
-  double reach = 3.0;  // m, how far a sideways maneuver aims
-  auto at = [&](double angle, double d) {
-    return sim::Vec2(pos.x() + d * std::cos(angle), pos.y() + d * std::sin(angle));
-  };
-  switch (r.action.maneuver) {
-    case Maneuver::kTurnLeft: return at(r.robot.pose.theta + M_PI / 2.5, reach);
-    case Maneuver::kTurnRight: return at(r.robot.pose.theta - M_PI / 2.5, reach);
-    case Maneuver::kVeerLeft: return at(base + M_PI / 7, reach);
-    case Maneuver::kVeerRight: return at(base - M_PI / 7, reach);
-    case Maneuver::kBackUp: return at(r.robot.pose.theta + M_PI, 1.0);
-    default: return r.goal;
-  }
+  ManeuverGoal g = shape_maneuver(r, nullptr);
+  if (g.kind == ManeuverGoal::Kind::kDrive || g.kind == ManeuverGoal::Kind::kReverse)
+    return g.subgoal;
+  if (g.kind == ManeuverGoal::Kind::kRotate)
+    return r.robot.pose.position() + sim::Vec2(std::cos(g.heading), std::sin(g.heading));
+  return r.robot.pose.position();
 }
 
 std::unique_ptr<Planner> make_planner(const std::string& name) {
   if (name == "straight") return std::make_unique<StraightPlanner>();
+  OmplPlannerConfig config;
+  if (name == "ompl" || name == "ompl-rrtstar") return make_ompl_planner(config);
+  if (name == "ompl-bitstar") {
+    config.algorithm = "bitstar";
+    return make_ompl_planner(config);
+  }
+  if (name == "ompl-prmstar") {
+    config.algorithm = "prmstar";
+    return make_ompl_planner(config);
+  }
   std::string known;
   for (const auto& n : planner_names()) known += (known.empty() ? "" : ", ") + n;
   throw std::invalid_argument("unknown planner '" + name + "' (known: " + known + ")");
 }
 
-std::vector<std::string> planner_names() { return {"straight"}; }
+std::vector<std::string> planner_names() {
+  return {"ompl", "ompl-bitstar", "ompl-prmstar", "ompl-rrtstar", "straight"};
+}
 
 }  // namespace socnav::agents

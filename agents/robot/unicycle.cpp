@@ -34,25 +34,27 @@ VelocityCommand TrajectoryTracker::command(const sim::RobotState& robot,
                                            const Trajectory& trajectory, double t) const {
   if (trajectory.empty()) return {0, 0};
   TrajectoryPoint ref = trajectory.at(t);
-  TrajectoryPoint ahead = trajectory.at(t + config_.lookahead_time);
-  sim::Vec2 to_ahead = ahead.pose.position() - robot.pose.position();
-  double along = to_ahead.dot(sim::Vec2(std::cos(robot.pose.theta), std::sin(robot.pose.theta)));
+  // Reverse motion is forward motion of the mirrored robot (heading + pi, speeds negated); the
+  // yaw rate is the same in both frames.
+  bool reverse = ref.v < 0;
+  double theta = reverse ? sim::wrap_angle(robot.pose.theta + M_PI) : robot.pose.theta;
+  double ref_theta = reverse ? sim::wrap_angle(ref.pose.theta + M_PI) : ref.pose.theta;
+  double v_r = std::abs(ref.v);
+  double dx = ref.pose.x - robot.pose.x, dy = ref.pose.y - robot.pose.y;
+  double e_x = std::cos(theta) * dx + std::sin(theta) * dy;
+  double e_y = -std::sin(theta) * dx + std::cos(theta) * dy;
+  double e_theta = sim::wrap_angle(ref_theta - theta);
+
   VelocityCommand c;
-  if (to_ahead.norm() < 0.05 || std::abs(ref.v) < 1e-3) {
-    // At rest on the reference: align with its heading and hold position.
-    c.v = 0.0;
-    c.w = config_.heading_gain * sim::wrap_angle(ahead.pose.theta - robot.pose.theta);
-    if (to_ahead.norm() >= 0.05 && along > 0) c.v = config_.distance_gain * along;
-    return c;
+  if (v_r < config_.rest_speed) {
+    // At rest on the reference: turn toward its heading, creep onto its position.
+    c.v = config_.k_x * e_x * std::max(0.0, std::cos(e_theta));
+    c.w = ref.w + config_.k_rest * e_theta;
+  } else {
+    c.v = v_r * std::cos(e_theta) + config_.k_x * e_x;
+    c.w = ref.w + v_r * (config_.k_y * e_y + config_.k_theta * std::sin(e_theta));
   }
-  double bearing = std::atan2(to_ahead.y(), to_ahead.x());
-  double err = sim::wrap_angle(bearing - robot.pose.theta);
-  c.w = config_.heading_gain * err;
-  // Slow down while the heading error is large so the robot turns before it drives.
-  double align = std::max(0.0, std::cos(err));
-  sim::Vec2 to_ref = ref.pose.position() - robot.pose.position();
-  double along_ref = to_ref.dot(sim::Vec2(std::cos(robot.pose.theta), std::sin(robot.pose.theta)));
-  c.v = std::max(0.0, (ref.v + config_.distance_gain * along_ref) * align);
+  if (reverse) c.v = -c.v;
   return c;
 }
 

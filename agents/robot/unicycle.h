@@ -25,17 +25,26 @@ VelocityCommand limit_command(const VelocityCommand& wanted, const sim::RobotSta
 // Integrates the unicycle exactly over dt (arc for w != 0).
 sim::Pose2 integrate_unicycle(const sim::Pose2& pose, double v, double w, double dt);
 
-// Pure-pursuit style tracker: steers toward the trajectory point a short look-ahead time ahead of
-// t, with feed-forward speed from the trajectory. An empty trajectory means stop.
+// Trajectory tracker (Kanayama et al. 1990, "A stable tracking control method for an autonomous
+// mobile robot"): feed-forward (v, w) from the reference at time t plus feedback on the error
+// expressed in the robot frame (along-track e_x, cross-track e_y, heading e_theta):
+//   v = v_r cos(e_theta) + k_x e_x
+//   w = w_r + v_r (k_y e_y + k_theta sin(e_theta))
+// Reverse segments (v_r < 0) are tracked in the mirrored frame (robot heading + pi), and a
+// reference at rest turns the robot in place toward the reference heading. An empty
+// trajectory means stop. Stateless: the same inputs give the same command.
 class TrajectoryTracker {
  public:
   struct Config {
-    double lookahead_time = 0.5;  // s
-    double heading_gain = 2.5;    // 1/s, yaw rate per rad of heading error
-    double distance_gain = 0.8;   // 1/s, speed correction per m along-track error
+    double k_x = 1.5;       // 1/s, along-track gain
+    double k_y = 4.0;       // 1/m^2, cross-track gain (scaled by v_r)
+    double k_theta = 3.0;   // 1/m, heading gain (scaled by v_r)
+    double k_rest = 2.5;    // 1/s, heading gain when the reference is at rest
+    double rest_speed = 0.02;  // m/s, below this the reference counts as at rest
   };
   TrajectoryTracker() = default;
   explicit TrajectoryTracker(Config config) : config_(config) {}
+  // The command for the step that ends at time t (s): tracks the reference pose at t.
   VelocityCommand command(const sim::RobotState& robot, const Trajectory& trajectory,
                           double t) const;
 
