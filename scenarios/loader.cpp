@@ -359,7 +359,11 @@ void check_geometry(const Scenario& s, const Value& doc) {
                     "robot.start for a robot of radius " + metres(s.robot.radius));
   }
   // A goal the robot cannot reach in time even on the shortest path at full speed.
-  double shortest = sim::shortest_path_length(s.map, start, s.robot.goal, s.robot.radius);
+  double shortest = 0;
+  {
+    std::vector<sim::Vec2> path = robot_grid.path(start, s.robot.goal);
+    for (size_t i = 0; i + 1 < path.size(); ++i) shortest += (path[i + 1] - path[i]).norm();
+  }
   if (shortest / s.robot.max_speed > s.time_limit) {
     const Value* tl = doc.find("time_limit");
     (tl ? *tl : robot_goal)

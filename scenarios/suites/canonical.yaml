@@ -1,7 +1,8 @@
 format: socnav/suite@1
 name: canonical
 description: >
-  The canonical Francis et al. scenarios with every baseline policy; what `make demo` runs.
+  The 25 canonical Francis et al. scenarios (scenarios/canonical/) with every baseline policy,
+  3 seeds each; what `make demo` runs.
 scenarios: [../canonical]
 seeds: 3
 policies: [goal-straight, stop]
