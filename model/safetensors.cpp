@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
+#include "model/checkpoint.h"
 #include "sim/core/input_error.h"
 
 namespace socnav::model {
@@ -341,14 +342,15 @@ SafetensorsSet SafetensorsSet::open(const std::vector<std::string>& paths) {
   return set;
 }
 
-void SafetensorsSet::add(std::shared_ptr<SafetensorsFile> file) {
+void SafetensorsSet::add(std::shared_ptr<SafetensorsFile> file, const std::string& name_prefix) {
   for (const auto& name : file->names()) {
-    auto it = owner_.find(name);
+    auto it = owner_.find(name_prefix + name);
     if (it != owner_.end())
-      fail_tensor(file->path(), name, "also present in " + files_[it->second]->path());
+      fail_tensor(file->path(), name_prefix + name, "also present in " + files_[it->second]->path());
   }
-  for (const auto& name : file->names()) owner_[name] = files_.size();
+  for (const auto& name : file->names()) owner_[name_prefix + name] = files_.size();
   files_.push_back(std::move(file));
+  prefixes_.push_back(name_prefix);
 }
 
 bool SafetensorsSet::has(const std::string& name) const { return owner_.count(name) > 0; }
@@ -363,15 +365,30 @@ const SafetensorsFile& SafetensorsSet::file_of(const std::string& name) const {
   return *files_[it->second];
 }
 
+std::string SafetensorsSet::stored_name(const std::string& name) const {
+  file_of(name);  // throws when missing
+  return name.substr(prefixes_[owner_.at(name)].size());
+}
+
 torch::Tensor SafetensorsSet::tensor(const std::string& name) const {
-  return file_of(name).tensor(name);
+  return file_of(name).tensor(stored_name(name));
+}
+
+std::vector<int64_t> SafetensorsSet::shape(const std::string& name) const {
+  return file_of(name).shape(stored_name(name));
 }
 
 std::vector<std::string> SafetensorsSet::names() const {
   std::vector<std::string> out;
-  for (const auto& f : files_)
-    for (auto& n : f->names()) out.push_back(std::move(n));
+  for (size_t i = 0; i < files_.size(); ++i)
+    for (auto& n : files_[i]->names()) out.push_back(prefixes_[i] + n);
   return out;
+}
+
+SafetensorsSet open_checkpoint_weights(const CheckpointLayout& layout) {
+  SafetensorsSet set;
+  for (const auto& [path, prefix] : layout.weight_files()) set.add(SafetensorsFile::open(path), prefix);
+  return set;
 }
 
 }  // namespace socnav::model

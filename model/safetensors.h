@@ -85,21 +85,30 @@ torch::Tensor expect_tensor(const SafetensorsFile& file, const std::string& name
                             std::optional<torch::ScalarType> dtype = std::nullopt);
 
 // Several files seen as one (a sharded checkpoint, or the parts of a TinyLLaVA folder): tensor
-// names must be unique across files.
+// names must be unique across files. A file added with a prefix shows its tensors as
+// prefix + name (a sub-folder part seen under its merged names).
 class SafetensorsSet {
  public:
   static SafetensorsSet open(const std::vector<std::string>& paths);
-  void add(std::shared_ptr<SafetensorsFile> file);  // throws InputError on a duplicate name
+  // Throws InputError on a name already in the set.
+  void add(std::shared_ptr<SafetensorsFile> file, const std::string& name_prefix = "");
   bool has(const std::string& name) const;
   torch::Tensor tensor(const std::string& name) const;
+  std::vector<int64_t> shape(const std::string& name) const;
   const SafetensorsFile& file_of(const std::string& name) const;  // InputError when missing
   std::vector<std::string> names() const;                         // file by file, in file order
   const std::vector<std::shared_ptr<SafetensorsFile>>& files() const { return files_; }
 
  private:
+  std::string stored_name(const std::string& name) const;
   std::vector<std::shared_ptr<SafetensorsFile>> files_;
-  std::map<std::string, size_t> owner_;  // tensor name -> index into files_
+  std::vector<std::string> prefixes_;    // by file
+  std::map<std::string, size_t> owner_;  // (prefixed) tensor name -> index into files_
 };
+
+struct CheckpointLayout;
+// Every weights file of a checkpoint (model/checkpoint.h), memory-mapped, under merged names.
+SafetensorsSet open_checkpoint_weights(const CheckpointLayout& layout);
 
 std::string shape_string(const std::vector<int64_t>& shape);  // "[2, 3]"
 
