@@ -94,12 +94,20 @@ void Episode::decide() {
     req.map = &scenario_.map;
     for (size_t i = 0; i < people_.size(); ++i) {
       if (!people_[i].active) continue;
-      req.people.push_back({people_[i].position, people_[i].velocity,
-                            crowd_->attributes()[i].radius});
+      const PersonAttributes& at = crowd_->attributes()[i];
+      agents::PredictedPerson p;
+      p.position = people_[i].position;
+      p.velocity = people_[i].velocity;
+      p.radius = at.radius;
+      p.id = people_[i].id;
+      p.description = at.shirt_name + " shirt " + at.trousers_name + " trousers" +
+                      (at.hat ? " hat" : "") + (at.bag ? " bag" : "");
+      req.people.push_back(p);
     }
     req.limits = limits_;
     req.horizon = std::max(2.0 * scenario_.decision_period, 2.0);
     req.seed = derive_seed(options_.seed, "planner") + static_cast<std::uint64_t>(step_index_);
+    req.budget_ms = options_.planner_budget_ms > 0 ? options_.planner_budget_ms : 1e9;
     agents::Plan plan;
     timed("plan", [&] { plan = planner_->plan(req); });
     trajectory_ = std::move(plan.trajectory);

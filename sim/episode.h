@@ -31,7 +31,10 @@ struct RunOptions {
   std::string policy;        // empty: the scenario's policy block
   std::uint64_t seed = 0;
   double max_time = 0;       // s; <= 0: the scenario's time limit
-  std::string planner = "straight";
+  std::string planner = agents::kDefaultPlanner;
+  // Hard wall-clock budget per plan (ms); 0: none, so results never depend on machine load
+  // (the planner's iteration cap bounds the work). A plan over budget is a safe stop.
+  double planner_budget_ms = 0;
   std::string model_dir;     // model-backed policies; empty: embedded default
   FrameRenderer render_frame;   // required when the policy needs images
   DecisionObserver on_decision; // optional

@@ -26,7 +26,7 @@ namespace socnav::agents {
 
 struct OmplPlannerConfig {
   std::string algorithm = "rrtstar";  // rrtstar | bitstar | prmstar
-  int max_iterations = 250;           // termination-condition checks per plan (deterministic cap)
+  int max_iterations = 200;           // termination-condition checks per plan (deterministic cap)
   // false (default): running out of wall-clock budget is a safe stop (timeout_stop). true: the
   // budget ends an anytime search and the best path so far is used (for comparing algorithms
   // at equal time in `socnav bench plan`; not deterministic).

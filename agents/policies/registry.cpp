@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "agents/policies/baselines.h"
+#include "agents/policies/oracle.h"
 
 namespace socnav::agents {
 namespace {
@@ -18,6 +19,15 @@ const std::vector<std::pair<std::string, Factory>>& factories() {
          return make_goal_straight_policy(spec);
        }},
       {"stop", [](const auto&, const auto&, const auto&) { return make_stop_policy(); }},
+      {"oracle", [](const auto& spec, const auto&, const auto&) {
+         return make_oracle_policy(spec);
+       }},
+      {"social-force", [](const auto& spec, const auto& scenario, const auto&) {
+         return make_crowd_model_policy("social-force", "sfm", spec, scenario);
+       }},
+      {"orca", [](const auto& spec, const auto& scenario, const auto&) {
+         return make_crowd_model_policy("orca", "orca", spec, scenario);
+       }},
   };
   return kFactories;
 }

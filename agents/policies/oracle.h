@@ -1,0 +1,55 @@
+#pragma once
+// The oracle: a privileged social planner that sees the true state (positions and velocities
+// of everyone) and, at each decision, picks the action whose predicted outcome scores best on
+// safety, proxemics and progress. It is also the teacher that labels the E-SocialNav dataset,
+// so its choice is a memoryless, deterministic function of the scene (same snapshot, same
+// action), expressed in the action language.
+//
+// Scoring (docs/planning.md, "Oracle"): each candidate action is shaped into a maneuver goal
+// exactly as the planner shapes it (maneuver.h), and its outcome is a kinematic rollout of the
+// unicycle (pursuit of the sub-goal at the action's speed within the robot's limits) against
+// constant-velocity predictions of the people over `horizon`. Cost = collision (robot disc
+// touching a person or wall, earlier is worse) + safety (squared intrusion below `safe_gap`) +
+// proxemics (SocNavBench's asymmetric Gaussian, time-integrated) - progress along the route
+// (capped at what moderate speed achieves) + a small per-candidate prior that encodes
+// preferences (moderate over slow, right over left, forward over sideways). Among candidates
+// within `tie_margin` of the best the earliest in the preference order wins, so near-ties do
+// not flicker.
+#include <memory>
+
+#include "agents/policies/policy.h"
+
+namespace socnav::agents {
+
+struct OracleConfig {
+  double horizon = 3.0;        // s, rollout length
+  double dt = 0.1;             // s, rollout step
+  double collision = 100.0;    // cost of a contact, plus the same per s of remaining horizon
+  double safety = 30.0;        // cost per m^2 of gap below safe_gap, per s
+  double safe_gap = 0.4;       // m, surface distance to people below which safety costs start
+  double proxemics = 1.5;      // cost per unit of Gaussian, per s
+  double progress = 1.0;       // reward per m along the route
+  double tie_margin = 0.05;
+};
+
+std::unique_ptr<Policy> make_oracle_policy(const scenarios::PolicySpec& spec);
+
+// The oracle's choice for one scene, with the score of every candidate (for tests and for the
+// data engine's explanations). Lower score is better.
+struct OracleChoice {
+  Action action;
+  std::vector<std::pair<Action, double>> scores;  // in preference order
+};
+
+class OracleScorer {
+ public:
+  explicit OracleScorer(OracleConfig config = {});
+  ~OracleScorer();
+  OracleChoice choose(const sim::Snapshot& snapshot, const scenarios::Scenario& scenario);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace socnav::agents
