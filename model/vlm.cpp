@@ -5,8 +5,10 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 
+#include "model/checkpoint.h"
 #include "model/image_preprocess.h"
 #include "model/kv_cache.h"
 #include "model/language_model.h"
@@ -41,16 +43,6 @@ std::vector<at::Tensor> params_with_prefix(const torch::nn::Module& m, const cha
   for (const auto& item : m.named_parameters())
     if (starts_with(item.key(), prefix) && !is_lora(item.key())) out.push_back(item.value());
   return out;
-}
-
-json read_json(const fs::path& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError({path.string(), 0, 0}, "cannot open");
-  try {
-    return json::parse(in);
-  } catch (const json::parse_error& e) {
-    throw InputError({path.string(), 0, 0}, std::string("invalid JSON: ") + e.what());
-  }
 }
 
 void write_json_atomic(const fs::path& path, const json& j) {
@@ -100,57 +92,66 @@ Vlm::Vlm(const VlmConfig& config, std::uint64_t seed) : config_(config) {
   init_module(*this, 0.02, seed, config_.vision.layerscale_value);
 }
 
-void Vlm::load_weights(const SafetensorsSet& weights, const std::string& where) {
+void Vlm::load_weights(const std::vector<WeightSource>& sources, const std::string& where) {
+  // Merged name -> (source, name in its file).
+  std::map<std::string, std::pair<const WeightSource*, std::string>> index;
+  for (const auto& source : sources)
+    for (const auto& raw : source.file->names()) {
+      auto [it, fresh] = index.emplace(source.prefix + raw, std::make_pair(&source, raw));
+      if (!fresh)
+        throw InputError({source.file->path(), 0, 0},
+                         "tensor " + raw + ": also in " + it->second.first->file->path());
+    }
   at::NoGradGuard no_grad;
   for (auto& item : named_parameters()) {
     const std::string& name = item.key();
     if (is_lora(name)) continue;
     at::Tensor& param = item.value();
-    if (!weights.has(name))
+    auto found = index.find(name);
+    if (found == index.end())
       throw InputError({where, 0, 0}, "tensor " + name + ": missing (expected shape " +
                                           shape_string(param.sizes().vec()) + ")");
-    const std::string file = weights.file_of(name).path();
-    at::Tensor t = weights.tensor(name);
+    const SafetensorsFile& file = *found->second.first->file;
+    const std::string& raw = found->second.second;
+    at::Tensor t = file.tensor(raw);
     if (t.sizes() != param.sizes())
-      throw InputError({file, 0, 0}, "tensor " + name + ": expected shape " +
-                                         shape_string(param.sizes().vec()) + ", got " +
-                                         shape_string(t.sizes().vec()));
+      throw InputError({file.path(), 0, 0}, "tensor " + raw + ": expected shape " +
+                                                shape_string(param.sizes().vec()) + ", got " +
+                                                shape_string(t.sizes().vec()));
     if (!at::isFloatingType(t.scalar_type()))
-      throw InputError({file, 0, 0}, "tensor " + name + ": expected a floating-point dtype, got " +
-                                         std::string(c10::toString(t.scalar_type())));
+      throw InputError({file.path(), 0, 0}, "tensor " + raw +
+                                                ": expected a floating-point dtype, got " +
+                                                std::string(c10::toString(t.scalar_type())));
     // F32: use the mapped data in place; F16 / BF16: one conversion to F32.
     param.set_data(t.scalar_type() == at::kFloat ? t : t.to(at::kFloat));
   }
 }
 
 std::shared_ptr<Vlm> Vlm::load(const std::string& dir, const VlmLoadOptions& options) {
-  const fs::path root(dir);
-  if (!fs::is_directory(root)) throw InputError({dir, 0, 0}, "not a model folder");
-  const fs::path config_path = root / kConfigFile;
-  json j = read_json(config_path);
-  VlmConfig config = parse_vlm_config(j, config_path.string());
-  if (fs::exists(root / "preprocessor_config.json"))
-    config.processor = parse_processor_config(read_json(root / "preprocessor_config.json"),
-                                              config.processor,
-                                              (root / "preprocessor_config.json").string());
+  const CheckpointLayout layout = find_checkpoint(dir);
+  const bool sub = layout.kind == CheckpointLayout::Kind::kSubfolders;
+  const nlohmann::json* vision_json =
+      sub && !layout.vision_tower.config.is_null() ? &layout.vision_tower.config : nullptr;
+  const nlohmann::json* lm_json =
+      sub && !layout.language_model.config.is_null() ? &layout.language_model.config : nullptr;
+  VlmConfig config =
+      parse_vlm_config(layout.top.config, layout.top.config_path, vision_json, lm_json);
+  if (!layout.preprocessor_config.empty())
+    config.processor = parse_processor_config(read_json_file(layout.preprocessor_config),
+                                              config.processor, layout.preprocessor_config);
   if (options.drop_first_patch) config.drop_first_patch = *options.drop_first_patch;
-  config.validate(config_path.string());
+  config.validate(layout.top.config_path);
 
-  std::vector<std::string> files;
-  for (const auto& entry : fs::directory_iterator(root))
-    if (entry.path().extension() == ".safetensors" &&
-        entry.path().filename() != "adapter_model.safetensors")
-      files.push_back(entry.path().string());
-  std::sort(files.begin(), files.end());
-  if (files.empty()) throw InputError({dir, 0, 0}, "no *.safetensors weights in the folder");
-  SafetensorsSet weights = SafetensorsSet::open(files);
-
+  std::vector<WeightSource> sources;
+  for (const auto& [path, prefix] : layout.weight_files())
+    sources.push_back({SafetensorsFile::open(path), prefix});
   auto vlm = std::make_shared<Vlm>(config);
-  vlm->load_weights(weights, dir);
-  if (options.apply_adapter && fs::exists(root / "adapter_config.json")) {
-    vlm->lora_ = load_lora_adapter(dir, *vlm->lm_, kLmPrefix);
+  vlm->load_weights(sources, dir);
+  if (options.apply_adapter && layout.adapter) {
+    vlm->lora_ = load_lora_adapter(layout.adapter->dir, *vlm->lm_, kLmPrefix);
     if (options.merge_adapter) vlm->merge_lora();
   }
+  vlm->eval();  // as Hugging Face's from_pretrained: dropout off until a trainer calls train()
   return vlm;
 }
 

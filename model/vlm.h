@@ -34,7 +34,7 @@ class VisionTower;
 class Projector;
 class LanguageModel;
 class KvCache;
-class SafetensorsSet;
+class SafetensorsFile;
 
 constexpr int kIgnoreIndex = -100;  // label of positions that carry no loss
 
@@ -82,12 +82,18 @@ class Vlm : public torch::nn::Module {
  public:
   // Random weights (normal 0.02, deterministic for a seed).
   explicit Vlm(const VlmConfig& config, std::uint64_t seed = 0);
-  // A TinyLLaVA-style checkpoint folder (model/checkpoint.h finds its parts). Errors are
-  // InputError naming the file and tensor (missing, wrong shape, unsupported config).
+  // A TinyLLaVA-style checkpoint folder (model/checkpoint.h finds its parts), in eval mode.
+  // Errors are InputError naming the file and tensor (missing, wrong shape, bad config).
   static std::shared_ptr<Vlm> load(const std::string& dir, const VlmLoadOptions& options = {});
-  // Loads weights into this model from tensors named as TinyLLaVA's merged checkpoint; `where`
-  // names the source for errors. Every parameter must be present with its exact shape.
-  void load_weights(const SafetensorsSet& weights, const std::string& where);
+  // Loads weights into this model: a file's tensor NAME is the parameter prefix + NAME (merged
+  // TinyLLaVA names, see model/checkpoint.h). Every parameter must be present with its exact
+  // shape; extra tensors (a tower's unused last layer, post-layernorm, pooling head) are
+  // ignored. `where` names the checkpoint for errors.
+  struct WeightSource {
+    std::shared_ptr<SafetensorsFile> file;
+    std::string prefix;
+  };
+  void load_weights(const std::vector<WeightSource>& sources, const std::string& where);
 
   const VlmConfig& config() const { return config_; }
   VisionTower& vision_tower() const { return *vision_; }
