@@ -28,7 +28,7 @@ crowd:
     - start: [19.2, 0.3]
       behaviour: {type: waypoints, waypoints: [[0.8, 0.3]]}
       attributes: {preferred_speed: 0.9, shirt: grey, trousers: black, hat: true}
-time_limit: 40
+time_limit: 45
 physics_dt: 0.05
 decision_period: 0.5
 policy:

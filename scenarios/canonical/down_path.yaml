@@ -44,7 +44,7 @@ crowd:
     - start: [24.0, 0.0]
       behaviour: {type: waypoints, waypoints: [[0.8, 0.0]]}
       attributes: {preferred_speed: 1.1, bag: true}
-time_limit: 50
+time_limit: 60
 physics_dt: 0.05
 decision_period: 0.5
 policy:

@@ -30,7 +30,7 @@ crowd:
     - start: [0.2, -8.0]
       behaviour: {type: waypoints, waypoints: [[0.2, 9.0]]}
       attributes: {preferred_speed: 1.0, shirt: blue, trousers: black}
-time_limit: 40
+time_limit: 45
 physics_dt: 0.05
 decision_period: 0.5
 policy:

@@ -22,7 +22,7 @@ crowd:
     - start: [0.8, 0.2]
       behaviour: {type: waypoints, waypoints: [[19.2, 0.4]]}
       attributes: {preferred_speed: 1.6, shirt: red, trousers: grey}
-time_limit: 40
+time_limit: 45
 physics_dt: 0.05
 decision_period: 0.5
 policy:

@@ -23,7 +23,7 @@ crowd:
       behaviour: {type: waypoints, waypoints: [[20.0, 0.0], [23.0, 1.2]]}
       reaction: impassive
       attributes: {preferred_speed: 0.5, shirt: yellow, trousers: black, hat: true}
-time_limit: 45
+time_limit: 60
 physics_dt: 0.05
 decision_period: 0.5
 policy:

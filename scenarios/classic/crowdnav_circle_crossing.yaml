@@ -12,7 +12,9 @@ description: >
   with the CrowdNav literature. Ideal outcome: success without collision in well under 25 s
   (CrowdNav reports about 10-11 s for good policies) with few steps inside 0.2 m of a person
   (CrowdNav's discomfort distance). Start/goal positions are one fixed draw of CrowdNav's
-  generator (seed 2019); the robot is a unicycle here, CrowdNav's default is holonomic.
+  generator
+  (Python random.Random(2020): the first seed from 2019 on that starts nobody within 1.5 m of
+  the robot); the robot is a unicycle here, CrowdNav's default is holonomic.
 robot:
   start: [0.0, -4.0, 1.5708]
   goal: [0.0, 4.0]
@@ -35,20 +37,20 @@ crowd:
     shirt: [red, blue, green, yellow, orange]
     trousers: [black, grey]
   people:
-    - start: [2.266, -3.038]
-      behaviour: {type: waypoints, waypoints: [[-2.266, 3.038]]}
+    - start: [-3.247, -2.464]
+      behaviour: {type: waypoints, waypoints: [[3.247, 2.464]]}
       reaction: impassive
-    - start: [2.279, 3.718]
-      behaviour: {type: waypoints, waypoints: [[-2.279, -3.718]]}
+    - start: [3.744, -0.905]
+      behaviour: {type: waypoints, waypoints: [[-3.744, 0.905]]}
       reaction: impassive
-    - start: [4.422, 0.014]
-      behaviour: {type: waypoints, waypoints: [[-4.422, -0.014]]}
+    - start: [-3.738, -1.109]
+      behaviour: {type: waypoints, waypoints: [[3.738, 1.109]]}
       reaction: impassive
-    - start: [-0.932, 4.229]
-      behaviour: {type: waypoints, waypoints: [[0.932, -4.229]]}
+    - start: [-0.041, 4.162]
+      behaviour: {type: waypoints, waypoints: [[0.041, -4.162]]}
       reaction: impassive
-    - start: [-3.923, 2.111]
-      behaviour: {type: waypoints, waypoints: [[3.923, -2.111]]}
+    - start: [-1.934, -3.133]
+      behaviour: {type: waypoints, waypoints: [[1.934, 3.133]]}
       reaction: impassive
 time_limit: 25
 physics_dt: 0.05

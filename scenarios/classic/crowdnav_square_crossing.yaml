@@ -10,7 +10,9 @@ description: >
   0.3 m of the goal in 25 s; any collision ends the episode. Purpose: CrowdNav's second standard
   test, with less symmetric, more varied encounters than circle crossing. Ideal outcome: success
   without collision in well under 25 s, few steps inside 0.2 m of a person. Positions are one
-  fixed draw of CrowdNav's generator (seed 2019); the robot is a unicycle here.
+  fixed draw of CrowdNav's generator
+  (Python random.Random(2020): the first seed from 2019 on that starts nobody within 1.5 m of
+  the robot); the robot is a unicycle here.
 robot:
   start: [0.0, -4.0, 1.5708]
   goal: [0.0, 4.0]
@@ -33,20 +35,20 @@ crowd:
     shirt: [red, blue, green, yellow, orange]
     trousers: [black, grey]
   people:
-    - start: [-1.858, -1.616]
-      behaviour: {type: waypoints, waypoints: [[4.287, 1.941]]}
+    - start: [-2.378, -4.591]
+      behaviour: {type: waypoints, waypoints: [[4.623, -2.830]]}
       reaction: impassive
-    - start: [-2.209, -4.477]
-      behaviour: {type: waypoints, waypoints: [[0.930, -3.823]]}
+    - start: [-3.463, -4.065]
+      behaviour: {type: waypoints, waypoints: [[4.789, -4.737]]}
       reaction: impassive
-    - start: [-0.249, 4.141]
-      behaviour: {type: waypoints, waypoints: [[1.618, 1.599]]}
+    - start: [-2.320, -1.928]
+      behaviour: {type: waypoints, waypoints: [[3.206, -0.402]]}
       reaction: impassive
-    - start: [-4.092, -2.155]
-      behaviour: {type: waypoints, waypoints: [[3.838, -3.965]]}
+    - start: [-3.082, 0.224]
+      behaviour: {type: waypoints, waypoints: [[3.382, 2.339]]}
       reaction: impassive
-    - start: [0.944, -4.779]
-      behaviour: {type: waypoints, waypoints: [[-1.484, 2.499]]}
+    - start: [-4.385, 4.111]
+      behaviour: {type: waypoints, waypoints: [[4.214, 2.254]]}
       reaction: impassive
 time_limit: 25
 physics_dt: 0.05

@@ -26,10 +26,10 @@ crowd:
     - {formation: conversation, centre: [24.0, 2.3], radius: 0.6}
     - {formation: conversation, centre: [15.5, -4.8], radius: 0.6}
   spawns:
-    - region: [[4, -2.7], [38, -2.7], [38, -0.2], [4, -0.2]]
+    - region: [[6, -2.7], [38, -2.7], [38, -0.2], [6, -0.2]]
       count: 6
       behaviour: {type: waypoints, waypoints: [[42.0, -1.2]]}
-    - region: [[4, 0.2], [38, 0.2], [38, 2.7], [4, 2.7]]
+    - region: [[6, 0.2], [38, 0.2], [38, 2.7], [6, 2.7]]
       count: 6
       behaviour: {type: waypoints, waypoints: [[-2.0, 1.2]]}
     - type: source

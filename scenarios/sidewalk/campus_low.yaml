@@ -7,7 +7,7 @@ description: >
   series: does the robot keep right in an open space without marked lanes, overtake the pair
   without splitting them, and yield at the crossing? Ideal outcome: no collision, never between
   the two members of the pair, passes at >= 1.2 m centre to centre, stays on the paved
-  walkway, goal reached in under about 50 s.
+  walkway, goal reached in under about 45 s at moderate speed.
 crowd:
   people:
     - {start: [6.0, -1.9], group: 0, attributes: {preferred_speed: 0.85}}

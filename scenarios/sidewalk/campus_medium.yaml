@@ -9,7 +9,7 @@ description: >
   pass the conversation group without entering its o-space, and cross the busy intersection
   without cutting off people on the side path? Ideal outcome: no collision, never inside the
   group's o-space, few entries into intimate space, no long stalls, goal reached in under
-  about 55 s.
+  about 50 s.
 crowd:
   people:
     - {start: [8.0, -1.9], group: 0, attributes: {preferred_speed: 0.9}}

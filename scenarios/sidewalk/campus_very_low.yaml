@@ -9,7 +9,7 @@ description: >
   density series (very low, low, medium, high) in an open, unstructured setting where lanes
   are implicit. Ideal outcome: the robot stays on the paved walkway, keeps right, passes people
   at >= 1.2 m centre to centre, yields to the crossing student at the intersection if they meet,
-  and reaches the goal in about 40 s.
+  and reaches the goal in about 25 s at full speed.
 map:
   surface: grass
   walls:
@@ -31,8 +31,8 @@ map:
     - surface: sidewalk
       polygon: [[18, -16], [22, -16], [22, 15.8], [18, 15.8]]
 robot:
-  start: [1.0, -1.0, 0.0]
-  goal: [39.0, -1.0]
+  start: [4.0, -1.0, 0.0]
+  goal: [28.0, -1.0]
 crowd:
   model: sfm
   attributes:

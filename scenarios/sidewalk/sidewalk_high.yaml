@@ -31,10 +31,10 @@ crowd:
     - {formation: walk, waypoints: [[-3.0, 3.4]]}
     - {formation: conversation, centre: [22.5, 4.1], radius: 0.6}
   spawns:
-    - region: [[4.0, 1.3], [38.0, 1.3], [38.0, 2.6], [4.0, 2.6]]
+    - region: [[6.0, 1.3], [38.0, 1.3], [38.0, 2.6], [6.0, 2.6]]
       count: 6
       behaviour: {type: waypoints, waypoints: [[43.0, 1.9]]}
-    - region: [[4.0, 3.0], [38.0, 3.0], [38.0, 4.3], [4.0, 4.3]]
+    - region: [[6.0, 3.0], [38.0, 3.0], [38.0, 4.3], [6.0, 4.3]]
       count: 6
       behaviour: {type: waypoints, waypoints: [[-3.0, 3.6]]}
     - type: source

@@ -8,7 +8,7 @@ description: >
   split them), overtake slow walkers only where the walkway allows, and keep right for oncoming
   people? Ideal outcome: no collision and no pass between the two members of the pair, passes at
   >= 1.2 m centre to centre where the 3.5 m walkway allows, little time in anyone's personal
-  space, goal reached in under about 50 s.
+  space, goal reached in under about 45 s at moderate speed.
 crowd:
   people:
     - {start: [8.0, 2.2], group: 0, attributes: {preferred_speed: 0.8}}

@@ -8,7 +8,7 @@ description: >
   of the sidewalk density series: can the robot flow with ordinary street traffic, keep right,
   and go around a standing group rather than through it? Ideal outcome: no collision, never
   inside the group's o-space, few entries into intimate space (< 0.45 m surface to surface),
-  progress without long stalls, goal reached in under about 55 s.
+  progress without long stalls, goal reached in under about 50 s.
 crowd:
   people:
     - {start: [10.0, 2.2], group: 0, attributes: {preferred_speed: 0.9}}

@@ -9,8 +9,8 @@ description: >
   sidewalk efficiently and keep to its right-hand side when it meets a single person? Ideal
   outcome: near straight-line progress at full speed on the walkway (never on the tree strip or
   in the road), passing the oncoming person on their left at >= 1.2 m centre to centre and the
-  standing person without entering their personal space (0.45-1.2 m), goal reached in about
-  40 s.
+  standing person without entering their personal space (0.45-1.2 m), goal reached in
+  about 25 s at full speed.
 map:
   surface: sidewalk
   walls:
@@ -38,8 +38,8 @@ map:
     - surface: grass
       polygon: [[-4, 0], [44, 0], [44, 1], [-4, 1]]
 robot:
-  start: [1.5, 2.5, 0.0]
-  goal: [38.5, 2.5]
+  start: [4.0, 2.5, 0.0]
+  goal: [28.0, 2.5]
   goal_radius: 0.3
 crowd:
   model: sfm
