@@ -26,7 +26,9 @@ std::string socnav_version() { return "0.1.0"; }
 eval::EpisodeInfo episode_info(const scenarios::Scenario& s) {
   eval::EpisodeInfo info;
   info.start = s.robot.start.position();
+  info.start_heading = s.robot.start.theta;
   info.goal = s.robot.goal;
+  info.max_speed = s.robot.max_speed;
   info.goal_radius = s.robot.goal_radius;
   info.robot_radius = s.robot.radius;
   info.time_limit = s.time_limit;

@@ -23,9 +23,11 @@ struct RunArgs {
   bool profile = false;
   std::string model_dir;
   std::string planner = "straight";
+  std::string metrics_profile = eval::kDefaultProfile;
 };
 
 int run(const RunArgs& a) {
+  eval::metric_profile(a.metrics_profile);  // unknown names fail before the episode runs
   scenarios::Scenario scenario = scenarios::load_scenario(a.scenario);
   sim::RunOptions options;
   options.policy = a.policy;
@@ -35,17 +37,21 @@ int run(const RunArgs& a) {
   options.planner = a.planner;
   options.render_frame = default_frame_renderer();
   sim::EpisodeResult result = sim::run_episode(scenario, options);
-  eval::MetricValues metrics = eval::compute_basic_metrics(result.log, sim::episode_info(scenario));
+  eval::MetricValues metrics =
+      eval::compute_metrics(result.log, sim::episode_info(scenario), a.metrics_profile);
 
   std::filesystem::create_directories(a.out);
   auto summary = sim::with_timings(sim::episode_summary(scenario, options, result, metrics), result);
+  summary["metrics_profile"] = a.metrics_profile;
   sim::write_file_atomic(a.out + "/episode.json", summary.dump(2) + "\n");
   sim::write_file_atomic(a.out + "/trajectory.csv", sim::trajectory_csv(result.log));
 
+  // The one-line summary uses socnav's names whatever profile the file got.
+  eval::MetricValues basic = eval::compute_basic_metrics(result.log, sim::episode_info(scenario));
   std::printf("%s  policy=%s  seed=%llu  outcome=%s  t=%.2fs  path=%.2fm  -> %s\n",
               scenario.name.c_str(), result.policy.c_str(),
               static_cast<unsigned long long>(a.seed), sim::to_string(result.log.outcome),
-              eval::metric(metrics, "duration"), eval::metric(metrics, "path_length"),
+              eval::metric(basic, "duration"), eval::metric(basic, "path_length"),
               a.out.c_str());
   if (a.profile) {
     std::printf("%-10s %10s %8s %10s\n", "stage", "total_ms", "calls", "ms/call");
@@ -69,6 +75,9 @@ CommandRegistrar reg("run", [](CLI::App& app) -> std::function<int()> {
   cmd->add_option("--model", args->model_dir, "Model folder for model-backed policies");
   cmd->add_option("--planner", args->planner, "Planner name")->capture_default_str();
   cmd->add_flag("--profile", args->profile, "Print wall time per pipeline stage");
+  cmd->add_option("--metrics-profile", args->metrics_profile,
+                  "Metric definitions: socnav, hunav, socnavbench, crowdnav, sean, francis")
+      ->capture_default_str();
   return [args] { return run(*args); };
 });
 

@@ -1,0 +1,94 @@
+#pragma once
+// The episode log with the per-step quantities that many metrics share computed once: the robot
+// series (with the start pose prepended), finite-difference velocities, the closest person per
+// step and the profile's collision list. Metrics read only this.
+//
+// Indexing: the log has T steps; robot sample 0 is the start pose at t = 0 and sample i (1..T)
+// is the state at the end of log step i-1. Per-step arrays have T entries (log step order).
+#include <functional>
+#include <limits>
+#include <vector>
+
+#include "eval/metrics.h"
+
+namespace socnav::eval {
+
+inline constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+inline constexpr double kInf = std::numeric_limits<double>::infinity();
+
+struct RobotSample {
+  double t = 0;             // s
+  sim::Vec2 p{0, 0};        // m
+  double theta = 0;         // rad
+  double v = 0, w = 0;      // m/s forward, rad/s yaw rate (as logged)
+  sim::Vec2 velocity() const;  // m/s, world frame: v (cos theta, sin theta)
+};
+
+// A robot collision under the profile's definition.
+struct Collision {
+  double t = 0;            // s
+  bool wall = false;
+  int person = -1;
+  bool robot_at_fault = false;
+};
+
+class MetricContext {
+ public:
+  MetricContext(const sim::EpisodeLog& log, const EpisodeInfo& info, const MetricParams& params);
+
+  const sim::EpisodeLog& log;
+  const EpisodeInfo& info;
+  const MetricParams& params;
+  double dt;
+
+  size_t steps() const { return log.steps.size(); }          // T
+  std::vector<RobotSample> robot;                            // (T+1)
+  std::vector<sim::Vec2> displacement_velocity;              // (T) (p_i - p_{i-1}) / dt, m/s
+  std::vector<int> closest;                                  // (T) min-d_s person, -1 none
+  std::vector<double> closest_ds;                            // (T) m, NaN when none active
+  std::vector<double> closest_dc;                            // (T) m, centre distance, NaN
+  bool any_person = false;                                   // someone active at some step
+  bool any_group = false;                                    // some active person in a group
+  std::vector<Collision> collisions;                         // time order
+  std::vector<sim::Segment> colliders;                       // the map's collider edges
+
+  double person_radius(size_t k) const;
+  // Centre and surface distance from robot sample `i + 1` to person k at log step i.
+  double centre_distance(size_t step, size_t k) const;
+  double surface_distance(size_t step, size_t k) const;
+  // Calls f(k, person) for every active person of log step i.
+  void for_people(size_t step, const std::function<void(size_t, const sim::PersonState&)>& f) const;
+
+  double goal_radius() const;   // m, the profile's (resolved)
+  double reach_time() const { return reach_time_; }  // s, first arrival; NaN if never
+  bool success() const { return success_; }
+  double duration() const { return robot.back().t; }
+  double path_length() const { return path_length_; }
+  // l* and its waypoints (computed on first use from the map when not given).
+  double reference_length() const;
+  const std::vector<sim::Vec2>& reference_path() const;
+
+ private:
+  void find_collisions();
+  void find_success();
+  void compute_reference() const;
+
+  double path_length_ = 0;
+  double reach_time_ = kNaN;
+  bool success_ = false;
+  mutable bool reference_done_ = false;
+  mutable double reference_length_ = kNaN;
+  mutable std::vector<sim::Vec2> reference_path_;
+};
+
+// Small helpers for NaN-aware statistics of a series: empty -> NaN.
+double mean_of(const std::vector<double>& xs);
+double min_of(const std::vector<double>& xs);
+double max_of(const std::vector<double>& xs);
+
+// Fault rule for a robot-person encounter (same as the simulator's): the robot is at fault when
+// its speed toward the person is at least the person's speed toward the robot.
+bool robot_at_fault(const sim::Vec2& robot_p, const sim::Vec2& robot_v, const sim::Vec2& person_p,
+                    const sim::Vec2& person_v);
+
+}  // namespace socnav::eval
