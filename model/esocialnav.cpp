@@ -10,6 +10,7 @@
 #include <optional>
 #include <sstream>
 
+#include "model/chat_template.h"
 #include "model/checkpoint.h"
 #include "model/kv_cache.h"
 #include "model/language_model.h"
@@ -26,7 +27,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-constexpr const char* kImagePlaceholder = "<image>";
 constexpr const char* kEmbeddedSubdir = "model/weights/esocialnav-tiny";
 
 double ms_since(std::chrono::steady_clock::time_point t0) {
@@ -40,25 +40,9 @@ std::string trim(const std::string& s) {
   return s.substr(first, last - first + 1);
 }
 
-// The TinyLLaVA "phi" conversation (docs in /work/shared/reference/esocialnav.md):
-//   SYSTEM " USER: <image>\nQ1 ASSISTANT: A1<|endoftext|>USER: Q2 ASSISTANT:"
-// TODO(model io): use model/chat_template.h once it lands (it owns llama/zephyr too).
-std::string render_dialog(const std::string& template_name, const std::vector<std::string>& questions,
-                          const std::vector<std::string>& answers, const std::string& where) {
-  if (template_name != "phi")
-    throw InputError({where, 0, 0}, "chat template \"" + template_name + "\" is not supported yet (known: phi)");
-  std::string s =
-      "A chat between a curious user and an artificial intelligence assistant. The assistant "
-      "gives helpful, detailed, and polite answers to the user's questions. ";
-  for (size_t i = 0; i < questions.size(); ++i) {
-    s += "USER: " + std::string(i == 0 ? "<image>\n" : "") + questions[i] + " ";
-    if (i < answers.size())
-      s += "ASSISTANT: " + answers[i] + "<|endoftext|>";
-    else
-      s += "ASSISTANT:";
-  }
-  return s;
-}
+// What a cache position holds when it is not a token: image token i of this call's image.
+constexpr int64_t kImageSlot = -(int64_t{1} << 40);
+bool is_slot(int64_t v) { return v < 0; }  // token ids are never negative
 
 }  // namespace
 
@@ -70,28 +54,33 @@ struct EsocialnavModel::Impl {
   std::string dir;
   std::shared_ptr<Vlm> vlm;
   std::unique_ptr<Tokenizer> tokenizer;
+  ChatTemplate chat;
+  PromptOptions prompt_options;
   int eos_id = -1;
-  // The text before the image is the same for every call: its KV entries stay in the cache.
+  // The KV cache and what each of its positions holds (token id or kImageSlot + i). A new
+  // prompt reuses the longest common prefix: the system text across calls, the earlier turns
+  // (and the model's own answer tokens) within a dialog.
   std::optional<KvCache> cache;
-  std::vector<int> prefix_ids;
-  int64_t prefix_length = 0;
+  std::vector<int64_t> cached;
 
-  std::vector<int64_t> encode(const std::string& text) const {
-    std::vector<int> ids = tokenizer->encode(text);
-    return std::vector<int64_t>(ids.begin(), ids.end());
-  }
-
-  at::Tensor embed(std::vector<int64_t> ids) const {
-    at::Tensor t = at::from_blob(ids.data(), {1, static_cast<int64_t>(ids.size())}, at::kLong).clone();
-    return vlm->language_model().embed(t);
-  }
-
-  // Prefills embeds (1, T, C) into the cache without generating.
-  void prefill(const at::Tensor& embeds) {
-    const int64_t t = embeds.size(1);
-    at::Tensor pos = cache->next_positions().view({1, 1}) + at::arange(t, at::kLong).view({1, t});
-    vlm->language_model().forward(embeds, pos, cache->key_valid(), &*cache);
-    cache->next_positions() = cache->next_positions() + t;
+  // Embeddings (1, T, C) of expanded[from:], image slots taken from image_tokens (N, C).
+  at::Tensor embed(const std::vector<int64_t>& expanded, size_t from, const at::Tensor& image_tokens) const {
+    std::vector<at::Tensor> parts;
+    size_t i = from;
+    while (i < expanded.size()) {
+      size_t j = i;
+      const bool slot = is_slot(expanded[i]);
+      while (j < expanded.size() && is_slot(expanded[j]) == slot) ++j;
+      if (slot) {
+        parts.push_back(image_tokens.narrow(0, expanded[i] - kImageSlot, static_cast<int64_t>(j - i)));
+      } else {
+        std::vector<int64_t> ids(expanded.begin() + i, expanded.begin() + j);
+        parts.push_back(vlm->language_model().embed(
+            at::from_blob(ids.data(), {static_cast<int64_t>(ids.size())}, at::kLong).clone()));
+      }
+      i = j;
+    }
+    return at::cat(parts, 0).unsqueeze(0);
   }
 };
 
@@ -119,6 +108,12 @@ std::unique_ptr<EsocialnavModel> EsocialnavModel::load(const std::string& dir,
                      "tokenizer has " + std::to_string(tok.vocab_size()) +
                          " tokens but the language model's vocabulary is " + std::to_string(lm_vocab));
   m->impl_->eos_id = tok.eos_id >= 0 ? tok.eos_id : m->impl_->vlm->eos_id();
+  try {
+    m->impl_->chat = chat_template(m->impl_->vlm->config().chat_template);
+  } catch (const std::invalid_argument& e) {
+    throw InputError({layout.top.config_path, 0, 0}, std::string("conv_version: ") + e.what());
+  }
+  m->impl_->prompt_options.task_system_prompt = options.task_system_prompt;
   return m;
 }
 
@@ -143,43 +138,45 @@ std::vector<std::string> EsocialnavModel::ask_dialog(const sim::Image& image,
   at::Tensor image_tokens = m.vlm->encode_images(m.vlm->pixel_values(image).unsqueeze(0));  // (1, N, C)
   t.image_ms = ms_since(t0);
 
+  // The image is new: keep only the cached text before the previous image.
+  if (!m.cache) m.cache.emplace(lm.make_cache(1, 512));
+  size_t keep = 0;
+  while (keep < m.cached.size() && !is_slot(m.cached[keep])) ++keep;
+  m.cache->truncate(static_cast<int64_t>(keep));
+  m.cached.resize(keep);
+
   std::vector<std::string> answers;
-  std::string previous_prompt;
-  int64_t previous_length = 0;
+  std::vector<ChatTurn> dialog;
   for (size_t turn = 0; turn < questions.size(); ++turn) {
-    const std::vector<std::string> asked(questions.begin(), questions.begin() + turn + 1);
-    const std::string prompt = render_dialog(config.chat_template, asked, answers, m.dir);
-    at::Tensor embeds;
-    if (turn == 0) {
-      const size_t at_image = prompt.find(kImagePlaceholder);
-      const std::string before = prompt.substr(0, at_image);
-      const std::string after = prompt.substr(at_image + std::string(kImagePlaceholder).size());
-      std::vector<int64_t> before_ids = m.encode(before);
-      std::vector<int> before_int(before_ids.begin(), before_ids.end());
-      if (!m.cache || m.prefix_ids != before_int) {
-        const auto t_prefix = std::chrono::steady_clock::now();
-        m.cache.emplace(lm.make_cache(1, 512));
-        m.prefix_ids = before_int;
-        if (!before_ids.empty()) m.prefill(m.embed(before_ids));
-        t.prefill_ms += ms_since(t_prefix);
-        m.prefix_length = m.cache->length();
-        t.prompt_tokens += static_cast<int>(before_ids.size());
-      } else {
-        m.cache->truncate(m.prefix_length);
+    if (turn > 0) dialog.back().answer = answers.back(), dialog.back().answered = true;
+    dialog.push_back({turn == 0 ? std::string(kImagePlaceholder) + "\n" + questions[turn]
+                                : questions[turn],
+                      "", false});
+    // Tokenised exactly as training tokenises (model/chat_template.h), then expanded: the
+    // placeholder becomes the N image token slots.
+    TokenizedPrompt prompt = tokenize_segments(*m.tokenizer, render_segments(m.chat, dialog, m.prompt_options),
+                                               config.image_token_index);
+    std::vector<int64_t> expanded;
+    for (int id : prompt.ids) {
+      if (id != config.image_token_index) {
+        expanded.push_back(id);
+        continue;
       }
-      embeds = at::cat({image_tokens, m.embed(m.encode(after))}, 1);
-    } else {
-      // The cache holds the previous turn's prompt; append only what this turn adds (the
-      // answer as text, its end-of-text token, the next question).
-      m.cache->truncate(previous_length);
-      if (prompt.compare(0, previous_prompt.size(), previous_prompt) != 0)
-        throw std::logic_error("chat template is not incremental");
-      embeds = m.embed(m.encode(prompt.substr(previous_prompt.size())));
+      for (int64_t i = 0; i < image_tokens.size(1); ++i) expanded.push_back(kImageSlot + i);
     }
-    previous_length = m.cache->length() + embeds.size(1);
-    previous_prompt = prompt;
+    size_t common = 0;
+    while (common < m.cached.size() && common < expanded.size() && m.cached[common] == expanded[common]) ++common;
+    if (common == expanded.size()) --common;  // feed at least one token: generation needs its logits
+    m.cache->truncate(static_cast<int64_t>(common));
+    m.cached.resize(common);
+    at::Tensor embeds = m.embed(expanded, common, image_tokens[0]);
+    const int64_t before = m.cache->length();
     GenerationStats stats;
     auto result = generate(lm, embeds, {}, *m.cache, options, m.eos_id, &stats)[0];
+    // Record what the cache now holds: the new prompt part and the answer tokens fed back.
+    m.cached.insert(m.cached.end(), expanded.begin() + common, expanded.end());
+    const int64_t fed = m.cache->length() - before - embeds.size(1);
+    m.cached.insert(m.cached.end(), result.tokens.begin(), result.tokens.begin() + fed);
     t.prompt_tokens += stats.prompt_tokens;
     t.generated_tokens += static_cast<int>(result.tokens.size());
     t.prefill_ms += stats.prefill_ms;

@@ -4,10 +4,11 @@
 // agents/ (the esocialnav policy), `socnav ask` and `socnav serve` use; nothing here includes
 // torch, so those compile quickly.
 //
-// Inference path: the frame is preprocessed and encoded once per call; the text before the image
-// (system prompt and "USER: ") is prefilled once per model and reused from the KV cache; each
-// later dialog turn appends only its new tokens to the cache. Runs under inference mode with
-// torch::set_num_threads(threads).
+// Prompts are rendered and tokenised exactly as training does (model/chat_template.h:
+// render_segments + tokenize_segments). Inference path: the frame is preprocessed and encoded
+// once per call; the KV cache keeps the longest common token prefix between prompts, so the text
+// before the image (system prompt, "USER: ") is prefilled once per model and each later dialog
+// turn feeds only its new tokens. Runs under inference mode with set_num_threads(threads).
 #include <memory>
 #include <string>
 #include <vector>
@@ -32,6 +33,9 @@ struct EsocialnavLoadOptions {
   int threads = 2;           // torch intra-op threads (this machine: 2 cores)
   bool merge_adapter = true; // merge a PEFT adapter found in the folder into the weights
   int drop_first_patch = -1; // -1: as the config says; 0 / 1: override (TinyLLaVA compatibility)
+  // Put E-SocialNav's task prompt before the first question (model/chat_template.h), as the
+  // paper's compiled data does; only if the model was trained that way.
+  bool task_system_prompt = false;
 };
 
 class EsocialnavModel {

@@ -10,6 +10,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "model/chat_template.h"
 #include "model/config.h"
 #include "model/esocialnav.h"
 #include "model/language_model.h"
@@ -410,6 +411,13 @@ TEST(Esocialnav, AnswersFromAFolderAndReusesTheCache) {
   EXPECT_GT(t1.prompt_tokens, t2.prompt_tokens);  // the second call skipped the system prompt
   EXPECT_EQ(t1.generated_tokens, 6);  // random weights never say eos in 6 tokens (well, rarely)
   EXPECT_GT(t1.image_ms, 0);
+  // Same answer as plain generation from the training tokenisation of the rendered prompt.
+  TokenizedPrompt prompt = tokenize_prompt(*tok, render_question(chat_template("phi"), "What should the robot do?"),
+                                           vlm.config().image_token_index);
+  auto plain = vlm.generate({{prompt.ids, vlm.pixel_values(frame)}}, opt)[0].tokens;
+  std::string expected = tok->decode(plain, true);
+  expected = expected.substr(expected.find_first_not_of(' '));
+  EXPECT_EQ(a1, expected);
   // A dialog's last answer equals asking the whole dialog fresh (no cache state leaks).
   auto dialog = model->ask_dialog(frame, {"What do you perceive from the image?", "What should the robot do?"}, opt);
   ASSERT_EQ(dialog.size(), 2u);
