@@ -12,9 +12,9 @@ if(model_sources)
   socnav_library(model ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(model PUBLIC sim_core nlohmann_json::nlohmann_json torch
                         PRIVATE Threads::Threads)
-  # PNG frames of exported datasets (model/train/png_image.cpp, issue 9).
+  # PNG frames of exported datasets and YAML training configs (model/train/, issue 9).
   find_package(PNG REQUIRED)
-  target_link_libraries(model PRIVATE PNG::PNG)
+  target_link_libraries(model PRIVATE PNG::PNG yaml-cpp)
   # io (model/tokenizer*, model/http*): GPT-2 pre-tokeniser regex (PCRE2, UTF + Unicode
   # properties), SentencePiece models, cpp-httplib for `socnav serve` and the API client, and
   # OpenCV's codecs for the PNG frames that cross HTTP.

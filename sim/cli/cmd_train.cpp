@@ -1,0 +1,77 @@
+// socnav train STAGE --config FILE: the E-SocialNav trainer (docs/training.md). Stages:
+// tokenizer, foundation (stage 0), sft (stage I), dpo (stage II), all (the four in order),
+// report (loss curves and a table from what the stages wrote). Each stage resumes from its last
+// checkpoint when rerun and skips itself when complete (--restart trains it again).
+#include <cstdio>
+#include <memory>
+
+#include "model/train/train_config.h"
+#include "model/train/trainer.h"
+#include "sim/cli/command.h"
+
+namespace socnav::cli {
+namespace {
+
+struct TrainArgs {
+  std::string stage;
+  std::string config;
+  std::string variant;
+  std::string loss;
+  std::string init;
+  std::string out;
+  std::string data;
+  long max_steps = 0;
+  bool restart = false;
+};
+
+void print(const model::train::StageResult& r) {
+  if (r.skipped) return;
+  std::printf("%s: %ld steps in %.1f s, final loss %.4f -> %s\n", r.stage.c_str(), r.steps, r.seconds,
+              r.final_loss, r.output.c_str());
+}
+
+int run(const TrainArgs& a) {
+  model::train::TrainConfig c = model::train::load_train_config(a.config);
+  if (!a.variant.empty()) {
+    if (a.variant != "projector" && a.variant != "projector+lora" && a.variant != "projector+lora+vision")
+      throw UsageError("--variant must be projector, projector+lora or projector+lora+vision");
+    c.sft.variant = a.variant;
+  }
+  if (!a.loss.empty()) {
+    if (a.loss != "paper" && a.loss != "standard") throw UsageError("--loss must be paper or standard");
+    c.dpo.loss = a.loss;
+  }
+  if (!a.init.empty()) c.dpo.init = a.init;
+  if (!a.out.empty()) c.out = a.out;
+  if (!a.data.empty()) c.data = a.data;
+  model::train::RunOptions o;
+  o.restart = a.restart;
+  o.max_steps = a.max_steps;
+  const std::string& s = a.stage;
+  if (s == "tokenizer" || s == "all") print(model::train::train_tokenizer(c, o));
+  if (s == "foundation" || s == "all") print(model::train::train_foundation(c, o));
+  if (s == "sft" || s == "all") print(model::train::train_sft(c, o));
+  if (s == "dpo" || s == "all") print(model::train::train_dpo(c, o));
+  if (s != "tokenizer" && s != "foundation" && s != "sft" && s != "dpo" && s != "all" && s != "report")
+    throw UsageError("unknown stage '" + s + "' (known: tokenizer, foundation, sft, dpo, all, report)");
+  std::printf("report: %s\n", model::train::write_training_report(c).c_str());
+  return 0;
+}
+
+CommandRegistrar reg("train", [](CLI::App& app) -> std::function<int()> {
+  auto args = std::make_shared<TrainArgs>();
+  auto* cmd = app.add_subcommand("train", "Train E-SocialNav: tokenizer, foundation, sft, dpo, all, report");
+  cmd->add_option("stage", args->stage, "tokenizer | foundation | sft | dpo | all | report")->required();
+  cmd->add_option("--config", args->config, "Training config YAML (socnav/train@1)")->required();
+  cmd->add_option("--variant", args->variant, "SFT variant: projector, projector+lora, projector+lora+vision");
+  cmd->add_option("--loss", args->loss, "DPO loss: paper (reference-free) or standard (frozen reference)");
+  cmd->add_option("--init", args->init, "DPO: the SFT run to start from (folder under out)");
+  cmd->add_option("--out", args->out, "Work folder (default: the config's out)");
+  cmd->add_option("--data", args->data, "Dataset folder (default: the config's data)");
+  cmd->add_option("--max-steps", args->max_steps, "Stop every stage after N steps (smoke runs)");
+  cmd->add_flag("--restart", args->restart, "Ignore saved state and train the stage(s) again");
+  return [args] { return run(*args); };
+});
+
+}  // namespace
+}  // namespace socnav::cli
