@@ -56,8 +56,15 @@ void emit(YAML::Emitter& out, const Value& v) {
     case Value::Kind::kNull: out << YAML::Null; break;
     case Value::Kind::kScalar: out << v.scalar; break;
     case Value::Kind::kList: {
+      // Flow style for points and polylines: [x, y] and [[x, y], ...] stay on one line.
+      auto scalars_only = [](const Value& l) {
+        for (const auto& item : l.list)
+          if (!item.is_scalar()) return false;
+        return true;
+      };
       bool flat = true;
-      for (const auto& item : v.list) flat = flat && item.is_scalar();
+      for (const auto& item : v.list)
+        flat = flat && (item.is_scalar() || (item.is_list() && scalars_only(item)));
       if (flat) out << YAML::Flow;
       out << YAML::BeginSeq;
       for (const auto& item : v.list) emit(out, item);
@@ -65,6 +72,7 @@ void emit(YAML::Emitter& out, const Value& v) {
       break;
     }
     case Value::Kind::kMap:
+      if (v.map.empty()) out << YAML::Flow;
       out << YAML::BeginMap;
       for (const auto& [key, item] : v.map) {
         out << YAML::Key << key << YAML::Value;

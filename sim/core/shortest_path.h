@@ -7,7 +7,8 @@
 // finds a cell path, which is then pulled taut on the exact geometry: shortcuts wherever the
 // straight segment keeps the clearance, and vertex relaxation with corner subdivision so the path
 // wraps the inflated corners almost like the true (arc-and-tangent) Euclidean shortest path.
-// Typical excess over the true length is a few millimetres per corner.
+// Measured excess over the true length: 0.7-4 mm per corner for clearances 0.1-0.5 m, about
+// 2 cm for a zero-clearance point (tests/scenarios/shortest_path_test.cpp).
 //
 // Endpoint rule: `from` and `to` themselves must keep the clearance (distance to every collider
 // >= clearance, outside obstacles), otherwise the path does not exist (+inf / empty).
