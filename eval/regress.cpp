@@ -289,7 +289,9 @@ RegressReport regress(const ResultSet& results, const Baseline& baseline,
                                    fmt(bm.value) + " -> undefined (no episode defines it)"});
         continue;
       }
-      const double allowed = tol.abs + tol.rel * std::abs(bm.value.mean);
+      // A hair of slack so floating-point dust in a recomputed interval is never a change.
+      const double allowed =
+          tol.abs + tol.rel * std::abs(bm.value.mean) + 1e-9 * std::max(1.0, std::abs(bm.value.mean));
       const bool has_ci = std::isfinite(c.lo) && std::isfinite(c.hi);
       const double worst_side = better == Better::kHigher ? (has_ci ? c.hi : c.mean)
                                                           : (has_ci ? c.lo : c.mean);

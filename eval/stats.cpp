@@ -60,8 +60,9 @@ Interval wilson_interval(long successes, long n) {
   double centre = (p + z2 / (2 * nn)) / (1 + z2 / nn);
   double half = kZ95 * std::sqrt(p * (1 - p) / nn + z2 / (4 * nn * nn)) / (1 + z2 / nn);
   out.mean = p;
-  out.lo = std::max(0.0, centre - half);
-  out.hi = std::min(1.0, centre + half);
+  // The ends are exact at 0 and n successes (the formula leaves rounding dust there).
+  out.lo = successes == 0 ? 0.0 : std::max(0.0, centre - half);
+  out.hi = successes == n ? 1.0 : std::min(1.0, centre + half);
   return out;
 }
 

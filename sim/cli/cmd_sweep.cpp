@@ -1,0 +1,101 @@
+// socnav sweep SUITE.yaml: every episode of a suite on N worker threads, stored in
+// DIR/results.sqlite (one transaction per episode) and DIR/results.csv. See docs/sweeps.md.
+#include <cstdio>
+
+#include "eval/metrics.h"
+#include "sim/cli/command.h"
+#include "sim/cli/frame_renderer.h"
+#include "sim/results_db.h"
+#include "sim/sweep.h"
+
+namespace socnav::cli {
+namespace {
+
+struct SweepArgs {
+  std::string suite;
+  int jobs = 1;
+  std::string out = "out/sweep";
+  bool resume = false;
+  bool retry_failed = false;
+  std::string shard = "0/1";
+  std::string metrics_profile = eval::kDefaultProfile;
+  double max_time = 0;
+  std::string planner = "straight";
+  std::string model_dir;
+};
+
+// "I/N" -> (I, N), 0 <= I < N.
+std::pair<int, int> parse_shard(const std::string& s) {
+  int i = 0, n = 0;
+  char slash = 0, extra = 0;
+  if (std::sscanf(s.c_str(), "%d %c %d %c", &i, &slash, &n, &extra) != 3 || slash != '/' ||
+      n < 1 || i < 0 || i >= n)
+    throw UsageError("--shard expects I/N with 0 <= I < N (e.g. 0/4), got '" + s + "'");
+  return {i, n};
+}
+
+int run(const SweepArgs& a) {
+  auto [shard_index, shard_count] = parse_shard(a.shard);
+  scenarios::Suite suite = scenarios::load_suite(a.suite);
+  sim::SweepOptions o;
+  o.jobs = a.jobs;
+  o.out_dir = a.out;
+  o.resume = a.resume;
+  o.retry_failed = a.retry_failed;
+  o.shard_index = shard_index;
+  o.shard_count = shard_count;
+  o.metrics_profile = a.metrics_profile;
+  o.max_time = a.max_time;
+  o.planner = a.planner;
+  o.model_dir = a.model_dir;
+  o.make_renderer = [](std::uint64_t seed) { return default_frame_renderer(seed); };
+  auto progress = std::make_shared<Progress>("sweep " + suite.name, 0);
+  long total_known = -1;
+  o.on_progress = [&](long done, long total) {
+    if (total != total_known) {
+      progress = std::make_shared<Progress>("sweep " + suite.name, total);
+      total_known = total;
+    }
+    progress->update(done);
+  };
+  sim::SweepSummary s = sim::run_sweep(suite, o);
+  if (total_known > 0) progress->finish();
+  std::printf("sweep %s: %ld episodes in the suite, %ld in shard %d/%d, %ld already stored, "
+              "ran %ld (%ld failed) in %.1f s with -j %d\n",
+              suite.name.c_str(), s.suite_episodes, s.shard_episodes, shard_index, shard_count,
+              s.already_stored, s.ran, s.failed, s.wall_s, a.jobs);
+  if (s.ran > 0)
+    std::printf("per-episode overhead (medians): setup %.3f ms, storage %.3f ms; metrics %.2f ms\n",
+                s.setup_ms_median, s.storage_ms_median, s.metrics_ms_median);
+  std::printf("-> %s, %s\n", s.db_path.c_str(), s.csv_path.c_str());
+  if (s.failed > 0) {
+    std::fprintf(stderr, "socnav: warning: %ld episode(s) failed; their reasons are in the "
+                 "'error' column (socnav report lists them)\n", s.failed);
+  }
+  return 0;
+}
+
+CommandRegistrar reg("sweep", [](CLI::App& app) -> std::function<int()> {
+  auto a = std::make_shared<SweepArgs>();
+  auto* cmd = app.add_subcommand("sweep", "Run every episode of a suite in parallel into a "
+                                          "results database");
+  cmd->add_option("suite", a->suite, "Suite YAML file")->required();
+  cmd->add_option("-j,--jobs", a->jobs, "Worker threads")->capture_default_str();
+  cmd->add_option("--out", a->out, "Output folder (results.sqlite, results.csv)")
+      ->capture_default_str();
+  cmd->add_flag("--resume", a->resume, "Continue the folder's results: run only what is missing");
+  cmd->add_flag("--retry-failed", a->retry_failed, "With --resume: run failed episodes again");
+  cmd->add_option("--shard", a->shard, "Run shard I of N (0-based, every N-th episode)")
+      ->capture_default_str();
+  cmd->add_option("--metrics-profile", a->metrics_profile,
+                  "Metric definitions: socnav, hunav, socnavbench, crowdnav, sean, francis")
+      ->capture_default_str();
+  cmd->add_option("--max-time", a->max_time, "Time limit in s for every episode (default: each "
+                                             "scenario's)");
+  cmd->add_option("--planner", a->planner, "Planner name")->capture_default_str();
+  cmd->add_option("--model", a->model_dir, "Model folder for model-backed policies");
+  return [a] { return run(*a); };
+});
+
+}  // namespace
+}  // namespace socnav::cli
