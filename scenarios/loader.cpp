@@ -75,8 +75,8 @@ sim::StaticMap parse_map(const Value& v) {
     if (!regions->is_list()) regions->fail("expected a list of regions");
     for (const auto& r : regions->list) {
       r.check_keys({"surface", "polygon"});
-      map.regions.push_back({parse_polyline(r.required("polygon"), 3),
-                             parse_surface(r.required("surface"))});
+      map.regions.push_back(
+          {parse_polyline(r.required("polygon"), 3), parse_surface(r.required("surface"))});
     }
   }
   if (const Value* s = v.find("surface")) map.default_surface = parse_surface(*s);
@@ -147,8 +147,8 @@ Component parse_component(const Value& v, const std::string& default_type) {
   return c;
 }
 
-constexpr const char* kReactions[] = {"regular", "impassive", "surprised", "scared", "curious",
-                                      "threatening"};
+constexpr const char* kReactions[] = {"regular", "impassive", "surprised",
+                                      "scared",  "curious",   "threatening"};
 
 PersonSpec parse_person(const Value& v) {
   PersonSpec p;
@@ -204,8 +204,8 @@ CrowdSpec parse_crowd(const Value& v) {
       int g = c.people.back().group;
       size_t n = c.groups.is_list() ? c.groups.list.size() : 0;
       if (g >= 0 && static_cast<size_t>(g) >= n) {
-        p.required("group").fail("group " + std::to_string(g) + " does not exist (crowd.groups has " +
-                                 std::to_string(n) + ")");
+        p.required("group").fail("group " + std::to_string(g) +
+                                 " does not exist (crowd.groups has " + std::to_string(n) + ")");
       }
     }
   }
@@ -247,7 +247,8 @@ PolicySpec parse_policy(const Value& v) {
 // at the largest radius their attribute distribution allows, so a file valid for one seed is
 // valid for all.
 
-constexpr double kDefaultPersonRadius = 0.25;  // m, the crowd's default (agents/crowd/attributes.cpp)
+constexpr double kDefaultPersonRadius =
+    0.25;  // m, the crowd's default (agents/crowd/attributes.cpp)
 
 double largest_radius(const Value* v, double fallback) {
   if (!v) return fallback;
@@ -330,8 +331,8 @@ void check_route(Grids& grids, const sim::StaticMap& map, sim::Vec2 start, const
     const RoutePoint& to = legs[i];
     if (i < route.size()) check_clear(map, to.p, radius, *to.where, who + " waypoint");
     if (!grids.at(radius).reachable(from, to.p)) {
-      to.where->fail("unreachable: no collision-free path on the static map from " +
-                     from_at->path + " for " + who + " (radius " + metres(radius) + ")");
+      to.where->fail("unreachable: no collision-free path on the static map from " + from_at->path +
+                     " for " + who + " (radius " + metres(radius) + ")");
     }
     from = to.p;
     from_at = to.where;
@@ -344,10 +345,24 @@ void check_geometry(const Scenario& s, const Value& doc) {
   const Value& robot_goal = robot.required("goal");
   const sim::Vec2 start = s.robot.start.position();
   check_clear(s.map, start, s.robot.radius, robot_start, "robot start");
-  if (sim::inside_obstacle(s.robot.goal, s.map)) robot_goal.fail("robot goal lies inside an obstacle");
+  if (sim::inside_obstacle(s.robot.goal, s.map))
+    robot_goal.fail("robot goal lies inside an obstacle");
 
+  // The grids must cover every point that is queried: starts, goals, waypoints, queue heads.
   std::vector<sim::Vec2> include{start, s.robot.goal};
-  for (const auto& p : s.crowd.people) include.push_back(p.start);
+  auto include_points = [&include](const Value* list) {
+    if (!list || !list->is_list()) return;
+    for (const auto& w : list->list)
+      if (w.is_list() && w.list.size() == 2) include.push_back(w.as_point());
+  };
+  for (const auto& p : s.crowd.people) {
+    include.push_back(p.start);
+    include_points(p.behaviour.params.find("waypoints"));
+    if (p.behaviour.type == "queue" && p.behaviour.params.find("head"))
+      include.push_back(p.behaviour.params.find("head")->as_point());
+  }
+  if (s.crowd.groups.is_list())
+    for (const auto& g : s.crowd.groups.list) include_points(g.find("waypoints"));
   Grids grids(s.map, include);
   const sim::ClearanceGrid& robot_grid = grids.at(s.robot.radius);
   if (!robot_grid.point_free(s.robot.goal)) {
@@ -355,8 +370,10 @@ void check_geometry(const Scenario& s, const Value& doc) {
                     ") to a wall or obstacle: the robot cannot reach it");
   }
   if (!robot_grid.reachable(start, s.robot.goal)) {
-    robot_goal.fail("robot goal is unreachable: no collision-free path on the static map from "
-                    "robot.start for a robot of radius " + metres(s.robot.radius));
+    robot_goal.fail(
+        "robot goal is unreachable: no collision-free path on the static map from "
+        "robot.start for a robot of radius " +
+        metres(s.robot.radius));
   }
   // A goal the robot cannot reach in time even on the shortest path at full speed.
   double shortest = 0;
@@ -403,8 +420,8 @@ void check_geometry(const Scenario& s, const Value& doc) {
       const Value& g = groups->list[static_cast<size_t>(p.group)];
       if (g.is_map() && g.string("formation", "") == "walk") {
         check_route(grids, s.map, p.start, start_at, waypoint_list(g.find("waypoints")),
-                    g.find("loop") && g.find("loop")->as_bool(), r, who + " (group " +
-                    std::to_string(p.group) + ")");
+                    g.find("loop") && g.find("loop")->as_bool(), r,
+                    who + " (group " + std::to_string(p.group) + ")");
       }
     } else if (p.behaviour.type == "waypoints") {
       check_route(grids, s.map, p.start, start_at, waypoint_list(b.find("waypoints")),
@@ -442,8 +459,8 @@ Value resolve_extends(const Value& doc, const fs::path& dir, std::set<std::strin
 
 Scenario scenario_from_value(const Value& doc) {
   if (!doc.is_map()) doc.fail("expected a scenario document (a YAML map)");
-  doc.check_keys({"format", "name", "description", "map", "robot", "crowd", "policy",
-                  "time_limit", "physics_dt", "decision_period", "stop_on_collision", "vary"});
+  doc.check_keys({"format", "name", "description", "map", "robot", "crowd", "policy", "time_limit",
+                  "physics_dt", "decision_period", "stop_on_collision", "vary"});
   const Value& format = doc.required("format");
   if (format.as_string() != kFormatV1) {
     format.fail("unsupported format '" + format.scalar + "' (expected " + kFormatV1 + ")");
@@ -462,8 +479,8 @@ Scenario scenario_from_value(const Value& doc) {
   {
     double steps = s.decision_period / s.physics_dt;
     if (std::abs(steps - std::round(steps)) > 1e-6 * steps) {
-      const Value* at = doc.find("decision_period") ? doc.find("decision_period")
-                                                    : doc.find("physics_dt");
+      const Value* at =
+          doc.find("decision_period") ? doc.find("decision_period") : doc.find("physics_dt");
       at->fail("decision_period (" + number_text(s.decision_period) +
                " s) must be a whole multiple of physics_dt (" + number_text(s.physics_dt) + " s)");
     }

@@ -39,7 +39,8 @@ std::vector<std::uint64_t> parse_seeds(const Value* v) {
     long long n = v->as_int(1, 1000000);
     for (long long i = 0; i < n; ++i) seeds.push_back(static_cast<std::uint64_t>(i));
   } else {
-    for (const auto& s : v->list) seeds.push_back(static_cast<std::uint64_t>(s.as_int(0, 1LL << 53)));
+    for (const auto& s : v->list)
+      seeds.push_back(static_cast<std::uint64_t>(s.as_int(0, 1LL << 53)));
     if (seeds.empty()) v->fail("expected at least one seed");
   }
   return seeds;
@@ -75,7 +76,8 @@ Suite load_suite(const std::string& path) {
     Scenario s = load_scenario(file);  // validates every scenario before anything runs
     for (const auto& variation : expand_vary(s.vary, suite_vary)) {
       // Validate every variation once (bad key paths, out-of-range values) before running.
-      if (!variation.overrides.map.empty()) scenario_from_value(apply_overrides(s.resolved, variation.overrides));
+      if (!variation.overrides.map.empty())
+        scenario_from_value(apply_overrides(s.resolved, variation.overrides));
       for (const auto& policy : policies) {
         for (auto seed : seeds) {
           EpisodeSpec e;

@@ -53,8 +53,12 @@ Value convert(const YAML::Node& node, const std::string& file, const std::string
 
 void emit(YAML::Emitter& out, const Value& v) {
   switch (v.kind) {
-    case Value::Kind::kNull: out << YAML::Null; break;
-    case Value::Kind::kScalar: out << v.scalar; break;
+    case Value::Kind::kNull:
+      out << YAML::Null;
+      break;
+    case Value::Kind::kScalar:
+      out << v.scalar;
+      break;
     case Value::Kind::kList: {
       // Flow style for points and polylines: [x, y] and [[x, y], ...] stay on one line.
       auto scalars_only = [](const Value& l) {
@@ -94,10 +98,14 @@ const Value* Value::find(const std::string& key) const {
 
 std::string Value::describe_kind() const {
   switch (kind) {
-    case Kind::kNull: return "nothing";
-    case Kind::kScalar: return "'" + scalar + "'";
-    case Kind::kList: return "a list";
-    case Kind::kMap: return "a map";
+    case Kind::kNull:
+      return "nothing";
+    case Kind::kScalar:
+      return "'" + scalar + "'";
+    case Kind::kList:
+      return "a list";
+    case Kind::kMap:
+      return "a map";
   }
   return "?";
 }
@@ -152,7 +160,8 @@ const std::string& Value::as_string() const {
 }
 
 sim::Vec2 Value::as_point() const {
-  if (kind != Kind::kList || list.size() != 2) fail("expected a point [x, y], got " + describe_kind());
+  if (kind != Kind::kList || list.size() != 2)
+    fail("expected a point [x, y], got " + describe_kind());
   return {list[0].as_number(), list[1].as_number()};
 }
 

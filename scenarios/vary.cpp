@@ -11,8 +11,8 @@ namespace {
 constexpr const char* kDistributions[] = {"uniform", "integer", "normal", "choice"};
 
 struct Axis {
-  std::string key;     // key path
-  const Value* spec;   // the list (grid) or distribution map (random)
+  std::string key;    // key path
+  const Value* spec;  // the list (grid) or distribution map (random)
   bool random = false;
 };
 
@@ -48,9 +48,10 @@ VaryBlock parse_block(const Value& v) {
     } else if (is_distribution(spec)) {
       block.axes.push_back({key, &spec, true});
     } else {
-      spec.fail("expected a list of values or a distribution ({uniform: [lo, hi]}, "
-                "{integer: [lo, hi]}, {normal: [mean, sd]}, {choice: [...]}), got " +
-                spec.describe_kind());
+      spec.fail(
+          "expected a list of values or a distribution ({uniform: [lo, hi]}, "
+          "{integer: [lo, hi]}, {normal: [mean, sd]}, {choice: [...]}), got " +
+          spec.describe_kind());
     }
   }
   return block;
@@ -84,6 +85,20 @@ Value draw(const Value& dist, sim::Rng& rng) {
   for (const char* d : kDistributions) kinds += dist.has(d) ? 1 : 0;
   if (kinds != 1) dist.fail("expected exactly one of uniform, integer, normal, choice");
   if (const Value* u = dist.find("uniform")) {
+    if (u->is_list() && u->list.size() == 2 && u->list[0].is_list()) {
+      // A point uniform in the box [[lo_x, lo_y], [hi_x, hi_y]] (a start, a goal, a centre).
+      const sim::Vec2 lo = u->list[0].as_point(), hi = u->list[1].as_point();
+      if (lo.x() > hi.x() || lo.y() > hi.y())
+        u->fail("expected [[lo_x, lo_y], [hi_x, hi_y]] with lo <= hi");
+      Value point;
+      point.kind = Value::Kind::kList;
+      point.where = u->where;
+      point.path = u->path;
+      const double x = rng.uniform(lo.x(), hi.x());
+      const double y = rng.uniform(lo.y(), hi.y());
+      point.list = {number_value(x, *u), number_value(y, *u)};
+      return point;
+    }
     auto r = range_of(*u, 2);
     if (r[0] > r[1]) u->fail("expected [lo, hi] with lo <= hi");
     return number_value(rng.uniform(r[0], r[1]), *u);
@@ -94,7 +109,7 @@ Value draw(const Value& dist, sim::Rng& rng) {
     long long hi = u->list[1].as_int(-(1LL << 53), 1LL << 53);
     if (lo > hi) u->fail("expected [lo, hi] with lo <= hi");
     return number_value(static_cast<double>(lo + static_cast<long long>(rng.below(
-                                                      static_cast<std::uint64_t>(hi - lo + 1)))),
+                                                     static_cast<std::uint64_t>(hi - lo + 1)))),
                         *u);
   }
   if (const Value* n = dist.find("normal")) {
@@ -117,8 +132,10 @@ Value draw(const Value& dist, sim::Rng& rng) {
 // Compact one-line text of a value for labels.
 std::string label_text(const Value& v) {
   switch (v.kind) {
-    case Value::Kind::kNull: return "null";
-    case Value::Kind::kScalar: return v.scalar;
+    case Value::Kind::kNull:
+      return "null";
+    case Value::Kind::kScalar:
+      return v.scalar;
     case Value::Kind::kList: {
       std::string s = "[";
       for (size_t i = 0; i < v.list.size(); ++i) s += (i ? "," : "") + label_text(v.list[i]);
@@ -137,12 +154,13 @@ std::string label_text(const Value& v) {
 // Rewrites the key paths stored in a value (and its children) so errors name the target path.
 void repath(Value& v, const std::string& path) {
   v.path = path;
-  for (size_t i = 0; i < v.list.size(); ++i) repath(v.list[i], path + "[" + std::to_string(i) + "]");
+  for (size_t i = 0; i < v.list.size(); ++i)
+    repath(v.list[i], path + "[" + std::to_string(i) + "]");
   for (auto& [k, child] : v.map) repath(child, path + "." + k);
 }
 
 struct Step {
-  std::string key;   // map key, or "" for an index step
+  std::string key;  // map key, or "" for an index step
   long long index = -1;
 };
 
@@ -175,7 +193,8 @@ std::vector<Step> parse_path(const std::string& path, const Value& where) {
   }
   if (steps.empty()) bad("empty path");
   const std::string& root = steps.front().key;
-  if (root == "vary" || root == "extends" || root == "format") bad("'" + root + "' cannot be varied");
+  if (root == "vary" || root == "extends" || root == "format")
+    bad("'" + root + "' cannot be varied");
   return steps;
 }
 
@@ -193,8 +212,8 @@ void set_path(Value& doc, const std::string& key_path, const Value& value) {
         node->kind = Value::Kind::kMap;
       }
       if (!node->is_map()) {
-        throw InputError(value.where, "vary: '" + key_path + "': '" + walked +
-                                          "' is " + node->describe_kind() + ", not a map");
+        throw InputError(value.where, "vary: '" + key_path + "': '" + walked + "' is " +
+                                          node->describe_kind() + ", not a map");
       }
       std::string child_path = walked.empty() ? step.key : walked + "." + step.key;
       Value* child = nullptr;
@@ -216,8 +235,8 @@ void set_path(Value& doc, const std::string& key_path, const Value& value) {
       }
       if (step.index >= static_cast<long long>(node->list.size())) {
         throw InputError(value.where, "vary: '" + key_path + "': '" + walked + "' has " +
-                                          std::to_string(node->list.size()) +
-                                          " items, no index " + std::to_string(step.index));
+                                          std::to_string(node->list.size()) + " items, no index " +
+                                          std::to_string(step.index));
       }
       walked += "[" + std::to_string(step.index) + "]";
       node = &node->list[static_cast<size_t>(step.index)];
@@ -307,8 +326,8 @@ std::vector<Variation> expand_vary(const Value& scenario_vary, const Value& suit
           add(a.key, a.spec->list[digit[gi++]]);
         }
       }
-      if (!random.empty()) label += (label.empty() ? "" : ",") + std::string("sample=") +
-                                    std::to_string(k);
+      if (!random.empty())
+        label += (label.empty() ? "" : ",") + std::string("sample=") + std::to_string(k);
       v.label = label;
       out.push_back(std::move(v));
     }

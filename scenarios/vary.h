@@ -11,7 +11,8 @@
 //     samples: 4     # random draws per grid point (required when a random axis exists)
 //     seed: 0        # seed of the random draws (default 0)
 //
-// Random distributions: {uniform: [lo, hi]}, {integer: [lo, hi]} (inclusive),
+// Random distributions: {uniform: [lo, hi]}, {uniform: [[lo_x, lo_y], [hi_x, hi_y]]} (a point),
+// {integer: [lo, hi]} (inclusive),
 // {normal: [mean, sd], clip: [lo, hi]} (clip optional), {choice: [a, b, ...]}.
 // Order: grid axes in file order, the last one varying fastest, then the sample index.
 // Random values are written with 6 significant digits, so the label is the exact value used.

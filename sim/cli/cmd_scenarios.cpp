@@ -31,11 +31,10 @@ void check_scenario_deeply(const std::string& file) {
                      "policy: unknown policy '" + base.policy.name + "' (known: " + known + ")");
   }
   for (const auto& variation : scenarios::expand_vary(base.vary, scenarios::Value{})) {
-    scenarios::Scenario s =
-        variation.overrides.map.empty()
-            ? base
-            : scenarios::scenario_from_value(
-                  scenarios::apply_overrides(base.resolved, variation.overrides));
+    scenarios::Scenario s = variation.overrides.map.empty()
+                                ? base
+                                : scenarios::scenario_from_value(scenarios::apply_overrides(
+                                      base.resolved, variation.overrides));
     agents::Crowd crowd(s, 0);
   }
 }
@@ -84,8 +83,9 @@ int validate(const std::vector<std::string>& paths) {
 }
 
 int show(const std::string& file) {
-  std::fputs(scenarios::to_yaml(scenarios::scenario_to_value(scenarios::load_scenario(file))).c_str(),
-             stdout);
+  std::fputs(
+      scenarios::to_yaml(scenarios::scenario_to_value(scenarios::load_scenario(file))).c_str(),
+      stdout);
   return 0;
 }
 

@@ -9,12 +9,12 @@
 namespace socnav::sim {
 namespace {
 
-constexpr double kTolerance = 1e-9;        // m, slack on exact clearance comparisons
-constexpr double kMaxCells = 4e6;          // grid size cap
-constexpr double kFinestCell = 0.02;       // m
-constexpr double kCoarsestCell = 0.05;     // m (unless the cell cap forces coarser)
-constexpr double kCentreToCorner = 0.71;   // > sqrt(2)/2: a diagonal move never crosses a wall
-constexpr int kTightenRounds = 5;          // corner subdivision rounds
+constexpr double kTolerance = 1e-9;       // m, slack on exact clearance comparisons
+constexpr double kMaxCells = 4e6;         // grid size cap
+constexpr double kFinestCell = 0.02;      // m
+constexpr double kCoarsestCell = 0.05;    // m (unless the cell cap forces coarser)
+constexpr double kCentreToCorner = 0.71;  // > sqrt(2)/2: a diagonal move never crosses a wall
+constexpr int kTightenRounds = 5;         // corner subdivision rounds
 constexpr int kRelaxPasses = 30;
 
 double segment_distance(const Segment& s, const Segment& t) {
@@ -58,7 +58,8 @@ bool segment_clear(const StaticMap& map, Vec2 a, Vec2 b, double clearance) {
 
 ClearanceGrid::ClearanceGrid(const StaticMap& map, double clearance,
                              const std::vector<Vec2>& include)
-    : segments_(map.collision_segments()), obstacles_(map.obstacles),
+    : segments_(map.collision_segments()),
+      obstacles_(map.obstacles),
       clearance_(std::max(0.0, clearance)) {
   double inf = std::numeric_limits<double>::infinity();
   double lo_x = inf, lo_y = inf, hi_x = -inf, hi_y = -inf;
@@ -84,6 +85,11 @@ ClearanceGrid::ClearanceGrid(const StaticMap& map, double clearance,
   y0_ = lo_y - margin;
   nx_ = static_cast<int>(std::ceil((hi_x - lo_x + 2 * margin) / h_)) + 1;
   ny_ = static_cast<int>(std::ceil((hi_y - lo_y + 2 * margin) / h_)) + 1;
+}
+
+void ClearanceGrid::rasterise() const {
+  if (!free_.empty()) return;
+  const double inf = std::numeric_limits<double>::infinity();
   free_.assign(static_cast<size_t>(nx_) * ny_, 1);
 
   const double grid_clearance = std::max(clearance_, kCentreToCorner * h_);
@@ -99,7 +105,8 @@ ClearanceGrid::ClearanceGrid(const StaticMap& map, double clearance,
                                  std::max(s.a.y(), s.b.y()) + grid_clearance, y0_, ny_);
     for (int iy = iy0; iy <= iy1; ++iy)
       for (int ix = ix0; ix <= ix1; ++ix)
-        if (distance_to_segment(centre(index(ix, iy)), s) < grid_clearance) free_[index(ix, iy)] = 0;
+        if (distance_to_segment(centre(index(ix, iy)), s) < grid_clearance)
+          free_[index(ix, iy)] = 0;
   }
   for (const auto& poly : obstacles_) {
     if (poly.empty()) continue;
@@ -137,6 +144,7 @@ bool ClearanceGrid::segment_free(Vec2 a, Vec2 b) const {
 }
 
 int ClearanceGrid::attach(Vec2 p) const {
+  rasterise();
   int cx = std::clamp(static_cast<int>(std::floor((p.x() - x0_) / h_)), 0, nx_ - 1);
   int cy = std::clamp(static_cast<int>(std::floor((p.y() - y0_) / h_)), 0, ny_ - 1);
   int r = 3 + static_cast<int>(std::ceil(std::max(clearance_, kCentreToCorner * h_) / h_));
@@ -154,6 +162,7 @@ int ClearanceGrid::attach(Vec2 p) const {
 
 void ClearanceGrid::compute_components() const {
   if (!component_.empty()) return;
+  rasterise();
   component_.assign(free_.size(), -1);
   int label = 0;
   std::vector<int> stack;
@@ -249,8 +258,8 @@ std::vector<Vec2> ClearanceGrid::tighten(std::vector<Vec2> p) const {
         const Vec2 a = p[i - 1], b = p[i + 1], v = p[i];
         // Move v toward its projection on a-b: |a-v| + |v-b| decreases monotonically on the way.
         Vec2 ab = b - a;
-        double t = ab.squaredNorm() > 0 ? std::clamp((v - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0)
-                                        : 0.0;
+        double t =
+            ab.squaredNorm() > 0 ? std::clamp((v - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0) : 0.0;
         Vec2 target = a + t * ab;
         if ((target - v).norm() < 1e-7) continue;
         auto ok = [&](double s) {
@@ -293,7 +302,8 @@ std::vector<Vec2> ClearanceGrid::tighten(std::vector<Vec2> p) const {
     for (size_t i = 0; i + 1 < p.size(); ++i) {
       bool bend_a = i > 0 && turn_angle(p[i - 1], p[i], p[i + 1]) > 1e-3;
       bool bend_b = i + 2 < p.size() && turn_angle(p[i], p[i + 1], p[i + 2]) > 1e-3;
-      if ((bend_a || bend_b) && (p[i + 1] - p[i]).norm() > 1e-3) split.push_back(0.5 * (p[i] + p[i + 1]));
+      if ((bend_a || bend_b) && (p[i + 1] - p[i]).norm() > 1e-3)
+        split.push_back(0.5 * (p[i] + p[i + 1]));
       split.push_back(p[i + 1]);
     }
     p = std::move(split);

@@ -36,7 +36,8 @@ bool segment_clear(const StaticMap& map, Vec2 a, Vec2 b, double clearance);
 
 // One rasterised map for many queries with the same clearance (validation checks every
 // person's waypoints against one grid). `include` are points the grid must cover besides the
-// map itself (query endpoints outside the map's bounds).
+// map itself (query endpoints outside the map's bounds). The grid is rasterised on the first
+// query that needs it: queries answered by a clear straight line never pay for it.
 class ClearanceGrid {
  public:
   ClearanceGrid(const StaticMap& map, double clearance, const std::vector<Vec2>& include = {});
@@ -63,14 +64,15 @@ class ClearanceGrid {
   void compute_components() const;
   std::vector<Vec2> tighten(std::vector<Vec2> path) const;
 
-  std::vector<Segment> segments_;                 // every collider edge
-  std::vector<std::vector<Vec2>> obstacles_;      // solid polygons
+  std::vector<Segment> segments_;             // every collider edge
+  std::vector<std::vector<Vec2>> obstacles_;  // solid polygons
   double clearance_;
   double h_ = 0.05;
   double x0_ = 0, y0_ = 0;  // m, centre of cell (0, 0) minus h/2
   int nx_ = 0, ny_ = 0;
-  std::vector<std::uint8_t> free_;                 // (ny x nx) 1 = free
-  mutable std::vector<int> component_;             // (ny x nx) label, -1 blocked; lazily filled
+  void rasterise() const;
+  mutable std::vector<std::uint8_t> free_;  // (ny x nx) 1 = free; filled by rasterise()
+  mutable std::vector<int> component_;      // (ny x nx) label, -1 blocked; lazily filled
 };
 
 }  // namespace socnav::sim

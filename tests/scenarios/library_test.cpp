@@ -1,8 +1,9 @@
 // The shipped scenario library: every file validates (including its crowd and its own vary:
 // variations), runs to termination with the goal-straight baseline, loads deterministically;
 // the canonical set is complete; suites load; the `socnav scenarios` CLI keeps its contract.
-#include <gtest/gtest.h>
+#include "scenarios/library.h"
 
+#include <gtest/gtest.h>
 #include <unistd.h>
 
 #include <array>
@@ -13,7 +14,6 @@
 #include <set>
 
 #include "agents/crowd/crowd.h"
-#include "scenarios/library.h"
 #include "scenarios/suite.h"
 #include "scenarios/vary.h"
 #include "sim/episode.h"
@@ -45,7 +45,9 @@ TEST(Library, EveryShippedScenarioValidatesWithItsCrowd) {
     EXPECT_NE(s.description.find("Ideal outcome:"), std::string::npos);
     EXPECT_LE(s.time_limit, 60.0);
     for (const auto& v : expand_vary(s.vary, Value{})) {
-      Scenario sv = v.overrides.map.empty() ? s : scenario_from_value(apply_overrides(s.resolved, v.overrides));
+      Scenario sv = v.overrides.map.empty()
+                        ? s
+                        : scenario_from_value(apply_overrides(s.resolved, v.overrides));
       try {
         agents::Crowd crowd(sv, 0);
         EXPECT_GE(crowd.initial_people().size(), sv.crowd.people.size());
@@ -57,13 +59,31 @@ TEST(Library, EveryShippedScenarioValidatesWithItsCrowd) {
 }
 
 TEST(Library, CanonicalSetIsTheFrancisList) {
-  const std::set<std::string> francis = {
-      "frontal_approach", "pedestrian_obstruction", "pedestrian_overtaking", "robot_overtaking",
-      "down_path", "intersection_no_gesture", "intersection_wait", "intersection_proceed",
-      "blind_corner", "narrow_hallway", "narrow_doorway", "entering_room", "exiting_room",
-      "entering_elevator", "exiting_elevator", "join_group", "leave_group", "following_human",
-      "leading_human", "accompanying_peer", "crowd_navigation", "parallel_traffic",
-      "perpendicular_traffic", "circular_crossing", "robot_crowding"};
+  const std::set<std::string> francis = {"frontal_approach",
+                                         "pedestrian_obstruction",
+                                         "pedestrian_overtaking",
+                                         "robot_overtaking",
+                                         "down_path",
+                                         "intersection_no_gesture",
+                                         "intersection_wait",
+                                         "intersection_proceed",
+                                         "blind_corner",
+                                         "narrow_hallway",
+                                         "narrow_doorway",
+                                         "entering_room",
+                                         "exiting_room",
+                                         "entering_elevator",
+                                         "exiting_elevator",
+                                         "join_group",
+                                         "leave_group",
+                                         "following_human",
+                                         "leading_human",
+                                         "accompanying_peer",
+                                         "crowd_navigation",
+                                         "parallel_traffic",
+                                         "perpendicular_traffic",
+                                         "circular_crossing",
+                                         "robot_crowding"};
   std::set<std::string> found;
   for (const auto& f : find_yaml_files(kRoot + "/canonical")) found.insert(load_scenario(f).name);
   EXPECT_EQ(found, francis);

@@ -1,10 +1,10 @@
 // sim::shortest_path: lengths against closed-form answers, unreachable goals, clearance.
+#include "sim/core/shortest_path.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <limits>
-
-#include "sim/core/shortest_path.h"
 
 namespace socnav::sim {
 namespace {
@@ -56,8 +56,8 @@ TEST(ShortestPath, PointAroundSquareObstacleVisitsCorners) {
 
 TEST(ShortestPath, WaypointsKeepTheClearance) {
   // A corridor with a doorway offset to one side: the path must bend twice.
-  StaticMap m = with_walls({{{0, -2}, {10, -2}}, {{0, 2}, {10, 2}}, {{5, -2}, {5, 0.5}},
-                            {{5, 1.5}, {5, 2}}});
+  StaticMap m =
+      with_walls({{{0, -2}, {10, -2}}, {{0, 2}, {10, 2}}, {{5, -2}, {5, 0.5}}, {{5, 1.5}, {5, 2}}});
   const double c = 0.3;
   auto p = shortest_path(m, {1, -1}, {9, -1}, c);
   ASSERT_GE(p.size(), 3u);
@@ -75,7 +75,8 @@ TEST(ShortestPath, WaypointsKeepTheClearance) {
 }
 
 TEST(ShortestPath, ClosedRoomIsUnreachable) {
-  StaticMap m = with_walls({{{0, 0}, {4, 0}}, {{4, 0}, {4, 4}}, {{4, 4}, {0, 4}}, {{0, 4}, {0, 0}}});
+  StaticMap m =
+      with_walls({{{0, 0}, {4, 0}}, {{4, 0}, {4, 4}}, {{4, 4}, {0, 4}}, {{0, 4}, {0, 0}}});
   EXPECT_TRUE(std::isinf(shortest_path_length(m, {2, 2}, {6, 2}, 0.3)));
   EXPECT_TRUE(shortest_path(m, {2, 2}, {6, 2}, 0.3).empty());
   // Even a point cannot pass a zero-thickness wall between two grid cells.
@@ -101,13 +102,14 @@ TEST(ShortestPath, NarrowGapDependsOnClearance) {
 TEST(ShortestPath, EndpointWithoutClearanceHasNoPath) {
   StaticMap m;
   m.obstacles.push_back({{-1, -1}, {1, -1}, {1, 1}, {-1, 1}});
-  EXPECT_TRUE(std::isinf(shortest_path_length(m, {0, 0}, {3, 0}, 0.1)));   // inside
+  EXPECT_TRUE(std::isinf(shortest_path_length(m, {0, 0}, {3, 0}, 0.1)));    // inside
   EXPECT_TRUE(std::isinf(shortest_path_length(m, {1.2, 0}, {3, 0}, 0.3)));  // too close
   EXPECT_FALSE(std::isinf(shortest_path_length(m, {1.4, 0}, {3, 0}, 0.3)));
 }
 
 TEST(ShortestPath, GridReachabilityAgreesWithPaths) {
-  StaticMap m = with_walls({{{0, 0}, {4, 0}}, {{4, 0}, {4, 4}}, {{4, 4}, {0, 4}}, {{0, 4}, {0, 1}}});
+  StaticMap m =
+      with_walls({{{0, 0}, {4, 0}}, {{4, 0}, {4, 4}}, {{4, 4}, {0, 4}}, {{0, 4}, {0, 1}}});
   ClearanceGrid grid(m, 0.3, {{6, 2}, {-3, 2}});
   EXPECT_TRUE(grid.reachable({2, 2}, {-3, 2}));  // out through the 1 m opening at x = 0
   EXPECT_TRUE(grid.reachable({2, 2}, {6, 2}));

@@ -1,7 +1,6 @@
 // Strict validation: one test per rule, each with an inline bad scenario and the exact message
 // (FILE:LINE:COL: key.path: what was expected).
 #include <gtest/gtest.h>
-
 #include <unistd.h>
 
 #include <filesystem>
@@ -91,15 +90,17 @@ TEST(Validation, OutOfRange) {
 }
 
 TEST(Validation, DecisionPeriodMustBeWholeStepCount) {
-  EXPECT_ERROR(kHeader + "robot: {start: [1, 1, 0], goal: [9, 3]}\nphysics_dt: 0.05\n"
-                         "decision_period: 0.33\n",
+  EXPECT_ERROR(kHeader +
+                   "robot: {start: [1, 1, 0], goal: [9, 3]}\nphysics_dt: 0.05\n"
+                   "decision_period: 0.33\n",
                "bad.yaml:10:18: decision_period: decision_period (0.33 s) must be a whole "
                "multiple of physics_dt (0.05 s)");
 }
 
 TEST(Validation, UnknownSurface) {
-  EXPECT_ERROR(kHeader + "  regions: [{surface: lava, polygon: [[0, 0], [1, 0], [1, 1]]}]\n"
-                         "robot: {start: [1, 1, 0], goal: [9, 3]}\n",
+  EXPECT_ERROR(kHeader +
+                   "  regions: [{surface: lava, polygon: [[0, 0], [1, 0], [1, 1]]}]\n"
+                   "robot: {start: [1, 1, 0], goal: [9, 3]}\n",
                "bad.yaml:8:23: map.regions[0].surface: unknown surface 'lava'");
 }
 
@@ -110,8 +111,9 @@ TEST(Validation, RobotStartInsideWall) {
 }
 
 TEST(Validation, RobotGoalInsideObstacle) {
-  EXPECT_ERROR(kHeader + "  obstacles: [[[8, 2], [9.5, 2], [9.5, 3.5], [8, 3.5]]]\n"
-                         "robot: {start: [1, 1, 0], goal: [9, 3]}\n",
+  EXPECT_ERROR(kHeader +
+                   "  obstacles: [[[8, 2], [9.5, 2], [9.5, 3.5], [8, 3.5]]]\n"
+                   "robot: {start: [1, 1, 0], goal: [9, 3]}\n",
                "bad.yaml:9:33: robot.goal: robot goal lies inside an obstacle");
 }
 
@@ -178,8 +180,9 @@ TEST(Validation, PersonWaypointUnreachable) {
 }
 
 TEST(Validation, PersonWaypointInsideWall) {
-  EXPECT_ERROR(kHeader + kRobot + "    - start: [3, 2]\n"
-                                  "      behaviour: {type: waypoints, waypoints: [[5, 1]]}\n",
+  EXPECT_ERROR(kHeader + kRobot +
+                   "    - start: [3, 2]\n"
+                   "      behaviour: {type: waypoints, waypoints: [[5, 1]]}\n",
                "bad.yaml:12:48: crowd.people[0].behaviour.waypoints[0]: person 0 waypoint "
                "overlaps a wall");
 }
@@ -189,7 +192,8 @@ TEST(Validation, GroupRouteUnreachable) {
                    kRobot +
                    "    - {start: [3, 2], group: 0}\n"
                    "  groups: [{formation: walk, waypoints: [[7.5, 1.5]]}]\n",
-               "bad.yaml:13:42: crowd.groups[0].waypoints[0]: unreachable: no collision-free path on the static map from crowd.people[0].start");
+               "bad.yaml:13:42: crowd.groups[0].waypoints[0]: unreachable: no collision-free path "
+               "on the static map from crowd.people[0].start");
 }
 
 TEST(Validation, UnknownReaction) {
@@ -199,14 +203,17 @@ TEST(Validation, UnknownReaction) {
 }
 
 TEST(Validation, GroupIndexMustExist) {
-  EXPECT_ERROR(kHeader + kRobot + "    - {start: [3, 2], group: 1}\n"
-                                  "  groups: [{formation: conversation, centre: [3, 3]}]\n",
-               "bad.yaml:11:30: crowd.people[0].group: group 1 does not exist (crowd.groups has 1)");
+  EXPECT_ERROR(
+      kHeader + kRobot +
+          "    - {start: [3, 2], group: 1}\n"
+          "  groups: [{formation: conversation, centre: [3, 3]}]\n",
+      "bad.yaml:11:30: crowd.people[0].group: group 1 does not exist (crowd.groups has 1)");
 }
 
 TEST(Validation, PeopleMustBeAList) {
-  EXPECT_ERROR(kHeader + "robot: {start: [1, 1, 0], goal: [9, 3]}\ncrowd: {people: {start: [1, 1]}}\n",
-               "bad.yaml:9:17: crowd.people: expected a list of people");
+  EXPECT_ERROR(
+      kHeader + "robot: {start: [1, 1, 0], goal: [9, 3]}\ncrowd: {people: {start: [1, 1]}}\n",
+      "bad.yaml:9:17: crowd.people: expected a list of people");
 }
 
 // extends: a child overrides keys of its base; cycles and missing files are errors.
@@ -233,11 +240,13 @@ class Extends : public ::testing::Test {
 };
 
 TEST_F(Extends, ChildOverridesBaseKeyByKey) {
-  write("base.yaml", kHeader + "robot: {start: [1, 1, 0], goal: [9, 3], max_speed: 0.8}\n"
-                               "time_limit: 30\ncrowd:\n  people: [{start: [3, 2]}, {start: [3, 3]}]\n");
-  std::string child = write("child.yaml", "extends: base.yaml\nname: child\n"
-                                          "robot: {max_speed: 1.2}\n"
-                                          "crowd:\n  people: [{start: [7, 2]}]\n");
+  write("base.yaml", kHeader +
+                         "robot: {start: [1, 1, 0], goal: [9, 3], max_speed: 0.8}\n"
+                         "time_limit: 30\ncrowd:\n  people: [{start: [3, 2]}, {start: [3, 3]}]\n");
+  std::string child = write("child.yaml",
+                            "extends: base.yaml\nname: child\n"
+                            "robot: {max_speed: 1.2}\n"
+                            "crowd:\n  people: [{start: [7, 2]}]\n");
   Scenario s = load_scenario(child);
   EXPECT_EQ(s.name, "child");
   EXPECT_DOUBLE_EQ(s.robot.max_speed, 1.2);
@@ -267,10 +276,12 @@ TEST_F(Extends, CycleIsAnError) {
   write("a.yaml", "extends: b.yaml\nname: a\n");
   std::string b = write("b.yaml", "extends: a.yaml\nname: b\n");
   std::string e = error_loading(b);
-  EXPECT_NE(e.find("a.yaml:1:10: extends: extends: cycle through 'b.yaml'"), std::string::npos) << e;
+  EXPECT_NE(e.find("a.yaml:1:10: extends: extends: cycle through 'b.yaml'"), std::string::npos)
+      << e;
   std::string self = write("self.yaml", "extends: self.yaml\nname: s\n");
   e = error_loading(self);
-  EXPECT_NE(e.find("self.yaml:1:10: extends: extends: cycle through 'self.yaml'"), std::string::npos)
+  EXPECT_NE(e.find("self.yaml:1:10: extends: extends: cycle through 'self.yaml'"),
+            std::string::npos)
       << e;
 }
 
@@ -283,11 +294,12 @@ TEST_F(Extends, MissingBaseFileIsAnError) {
 
 TEST(Resolved, ShowOutputLoadsBackToTheSameScenario) {
   Scenario s = load_scenario_text(
-      kHeader + "  regions: [{surface: grass, polygon: [[0, 0], [1, 0], [1, 1]]}]\n"
-                "robot: {start: [1, 1, 0.3], goal: [9, 3]}\n"
-                "crowd:\n  model: {type: sfm, relaxation_time: 0.4}\n"
-                "  people: [{start: [3, 2], behaviour: {type: waypoints, waypoints: [[8, 2]]}}]\n"
-                "time_limit: 33.3\n",
+      kHeader +
+          "  regions: [{surface: grass, polygon: [[0, 0], [1, 0], [1, 1]]}]\n"
+          "robot: {start: [1, 1, 0.3], goal: [9, 3]}\n"
+          "crowd:\n  model: {type: sfm, relaxation_time: 0.4}\n"
+          "  people: [{start: [3, 2], behaviour: {type: waypoints, waypoints: [[8, 2]]}}]\n"
+          "time_limit: 33.3\n",
       "show.yaml");
   Value doc = scenario_to_value(s);
   std::string yaml = to_yaml(doc);

@@ -1,15 +1,15 @@
 // vary: expansion (grids, random samples, suite-level axes), key-path overrides, suites.
-#include <gtest/gtest.h>
+#include "scenarios/vary.h"
 
-#include <filesystem>
+#include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <filesystem>
 #include <fstream>
 #include <functional>
 #include <set>
 
 #include "scenarios/suite.h"
-#include "scenarios/vary.h"
 
 namespace socnav::scenarios {
 namespace {
@@ -35,8 +35,8 @@ TEST(Vary, NothingToVaryGivesOneEmptyVariation) {
 }
 
 TEST(Vary, GridIsCartesianProductLastAxisFastest) {
-  auto v = expand_vary(yaml("robot.max_speed: [0.5, 1.0]\ncrowd.model: [sfm, orca, simple]\n"),
-                       Value{});
+  auto v =
+      expand_vary(yaml("robot.max_speed: [0.5, 1.0]\ncrowd.model: [sfm, orca, simple]\n"), Value{});
   ASSERT_EQ(v.size(), 6u);
   EXPECT_EQ(v[0].label, "robot.max_speed=0.5,crowd.model=sfm");
   EXPECT_EQ(v[1].label, "robot.max_speed=0.5,crowd.model=orca");
@@ -48,12 +48,12 @@ TEST(Vary, GridIsCartesianProductLastAxisFastest) {
 }
 
 TEST(Vary, RandomSamplesAreSeededInRangeAndIndependentPerAxis) {
-  auto a = expand_vary(yaml("robot.max_speed: {uniform: [0.5, 1.5]}\nsamples: 5\nseed: 3\n"),
-                       Value{});
-  auto b = expand_vary(yaml("robot.max_speed: {uniform: [0.5, 1.5]}\nsamples: 5\nseed: 3\n"),
-                       Value{});
-  auto c = expand_vary(yaml("robot.max_speed: {uniform: [0.5, 1.5]}\nsamples: 5\nseed: 4\n"),
-                       Value{});
+  auto a =
+      expand_vary(yaml("robot.max_speed: {uniform: [0.5, 1.5]}\nsamples: 5\nseed: 3\n"), Value{});
+  auto b =
+      expand_vary(yaml("robot.max_speed: {uniform: [0.5, 1.5]}\nsamples: 5\nseed: 3\n"), Value{});
+  auto c =
+      expand_vary(yaml("robot.max_speed: {uniform: [0.5, 1.5]}\nsamples: 5\nseed: 4\n"), Value{});
   // Adding another random axis does not change the draws of the first.
   auto d = expand_vary(yaml("robot.max_speed: {uniform: [0.5, 1.5]}\n"
                             "robot.radius: {choice: [0.2, 0.3]}\nsamples: 5\nseed: 3\n"),
@@ -75,10 +75,11 @@ TEST(Vary, RandomSamplesAreSeededInRangeAndIndependentPerAxis) {
 }
 
 TEST(Vary, GridTimesSamplesAndOtherDistributions) {
-  auto v = expand_vary(yaml("robot.max_speed: [0.5, 1.0]\n"
-                            "crowd.attributes.preferred_speed: {normal: [1.2, 0.5], clip: [1.0, 1.3]}\n"
-                            "robot.goal_radius: {integer: [1, 3]}\nsamples: 3\n"),
-                       Value{});
+  auto v =
+      expand_vary(yaml("robot.max_speed: [0.5, 1.0]\n"
+                       "crowd.attributes.preferred_speed: {normal: [1.2, 0.5], clip: [1.0, 1.3]}\n"
+                       "robot.goal_radius: {integer: [1, 3]}\nsamples: 3\n"),
+                  Value{});
   ASSERT_EQ(v.size(), 6u);
   for (const auto& x : v) {
     double s = x.overrides.map[1].second.as_number();
@@ -91,6 +92,20 @@ TEST(Vary, GridTimesSamplesAndOtherDistributions) {
   EXPECT_EQ(v[3].overrides.map[0].second.scalar, "1.0");
 }
 
+TEST(Vary, UniformPointDrawsInsideTheBox) {
+  auto v = expand_vary(yaml("crowd.people[0].start: {uniform: [[1, -2], [3, -1]]}\nsamples: 4\n"),
+                       Value{});
+  ASSERT_EQ(v.size(), 4u);
+  for (const auto& x : v) {
+    sim::Vec2 p = x.overrides.map[0].second.as_point();
+    EXPECT_GE(p.x(), 1);
+    EXPECT_LE(p.x(), 3);
+    EXPECT_GE(p.y(), -2);
+    EXPECT_LE(p.y(), -1);
+  }
+  EXPECT_NE(v[0].label.find("crowd.people[0].start=["), std::string::npos) << v[0].label;
+}
+
 TEST(Vary, SuiteAxesReplaceScenarioAxesOfTheSameKey) {
   auto v = expand_vary(yaml("robot.max_speed: [0.5, 1.0]\nrobot.radius: [0.2, 0.3]\n"),
                        yaml("robot.max_speed: [2.0]\ntime_limit: [10, 20]\n"));
@@ -100,28 +115,37 @@ TEST(Vary, SuiteAxesReplaceScenarioAxesOfTheSameKey) {
 }
 
 TEST(Vary, MalformedBlocksAreRejected) {
-  EXPECT_NE(error_of([] { expand_vary(yaml("robot.max_speed: {uniform: [0.5, 1.5]}\n"), Value{}); })
-                .find("vary.yaml:1:18: robot.max_speed: vary: a random axis needs 'samples: N'"),
+  EXPECT_NE(error_of([] {
+              expand_vary(yaml("robot.max_speed: {uniform: [0.5, 1.5]}\n"), Value{});
+            }).find("vary.yaml:1:18: robot.max_speed: vary: a random axis needs 'samples: N'"),
             std::string::npos);
-  EXPECT_NE(error_of([] { expand_vary(yaml("robot.max_speed: 0.5\n"), Value{}); })
-                .find("vary.yaml:1:18: robot.max_speed: expected a list of values or a distribution"),
+  EXPECT_NE(error_of([] {
+              expand_vary(yaml("robot.max_speed: 0.5\n"), Value{});
+            }).find("vary.yaml:1:18: robot.max_speed: expected a list of values or a distribution"),
             std::string::npos);
-  EXPECT_NE(error_of([] { expand_vary(yaml("robot.max_speed: []\n"), Value{}); })
-                .find("robot.max_speed: expected at least one value"),
+  EXPECT_NE(error_of([] {
+              expand_vary(yaml("robot.max_speed: []\n"), Value{});
+            }).find("robot.max_speed: expected at least one value"),
             std::string::npos);
-  EXPECT_NE(error_of([] { expand_vary(yaml("x: {uniform: [2, 1]}\nsamples: 2\n"), Value{}); })
-                .find("vary.yaml:1:14: x.uniform: expected [lo, hi] with lo <= hi"),
+  EXPECT_NE(error_of([] {
+              expand_vary(yaml("x: {uniform: [2, 1]}\nsamples: 2\n"), Value{});
+            }).find("vary.yaml:1:14: x.uniform: expected [lo, hi] with lo <= hi"),
             std::string::npos);
-  EXPECT_NE(error_of([] { expand_vary(yaml("crowd.people[x].start: [[1, 2]]\n"), Value{}); })
-                .find("vary: bad key path 'crowd.people[x].start': list index must be a whole number"),
-            std::string::npos);
-  EXPECT_NE(error_of([] { expand_vary(yaml("extends: [a.yaml]\n"), Value{}); })
-                .find("'extends' cannot be varied"),
+  EXPECT_NE(
+      error_of([] {
+        expand_vary(yaml("crowd.people[x].start: [[1, 2]]\n"), Value{});
+      }).find("vary: bad key path 'crowd.people[x].start': list index must be a whole number"),
+      std::string::npos);
+  EXPECT_NE(error_of([] {
+              expand_vary(yaml("extends: [a.yaml]\n"), Value{});
+            }).find("'extends' cannot be varied"),
             std::string::npos);
 }
 
 TEST(Vary, SetPathReachesIntoListsWithoutReplacingThem) {
-  Value doc = yaml("crowd:\n  people:\n    - {start: [1, 2]}\n    - {start: [3, 4], attributes: {shirt: red}}\n");
+  Value doc = yaml(
+      "crowd:\n  people:\n    - {start: [1, 2]}\n    - {start: [3, 4], attributes: {shirt: "
+      "red}}\n");
   Value speed = yaml("1.7");
   set_path(doc, "crowd.people[1].attributes.preferred_speed", speed);
   set_path(doc, "robot.max_speed", yaml("0.8"));  // missing parent maps are created
@@ -134,11 +158,13 @@ TEST(Vary, SetPathReachesIntoListsWithoutReplacingThem) {
   EXPECT_EQ(attrs.find("preferred_speed")->path, "crowd.people[1].attributes.preferred_speed");
   EXPECT_EQ(doc.find("robot")->find("max_speed")->scalar, "0.8");
 
-  EXPECT_NE(error_of([&] { set_path(doc, "crowd.people[2].start", speed); })
-                .find("vary: 'crowd.people[2].start': 'crowd.people' has 2 items, no index 2"),
+  EXPECT_NE(error_of([&] {
+              set_path(doc, "crowd.people[2].start", speed);
+            }).find("vary: 'crowd.people[2].start': 'crowd.people' has 2 items, no index 2"),
             std::string::npos);
-  EXPECT_NE(error_of([&] { set_path(doc, "crowd.people.start", speed); })
-                .find("'crowd.people' is a list, not a map"),
+  EXPECT_NE(error_of([&] {
+              set_path(doc, "crowd.people.start", speed);
+            }).find("'crowd.people' is a list, not a map"),
             std::string::npos);
 }
 
@@ -148,7 +174,9 @@ class SuiteFiles : public ::testing::Test {
   void SetUp() override {
     dir_ = fs::temp_directory_path() / ("socnav_vary_" + std::to_string(::getpid()));
     fs::create_directories(dir_);
-    write("a.yaml", std::string(kScenario) + "name: a\nvary:\n  crowd.people[0].attributes.preferred_speed: [0.6, 0.9]\n");
+    write("a.yaml",
+          std::string(kScenario) +
+              "name: a\nvary:\n  crowd.people[0].attributes.preferred_speed: [0.6, 0.9]\n");
     write("b.yaml", std::string(kScenario) + "name: b\n");
   }
   void TearDown() override { fs::remove_all(dir_); }
