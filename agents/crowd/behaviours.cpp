@@ -269,8 +269,13 @@ std::optional<StartState> behaviour_start(const scenarios::Component& spec,
   return StartState{present ? p : r.track->front().position, present};
 }
 
-std::unique_ptr<Behaviour> make_behaviour(const scenarios::Component& spec,
+std::unique_ptr<Behaviour> make_behaviour(const scenarios::Component& given,
                                           const BehaviourSetup& setup) {
+  scenarios::Component spec = given;
+  if (spec.params.is_null()) {  // a bare name: no parameters
+    spec.params = scenarios::Value::empty_map();
+    spec.params.where = spec.where;
+  }
   const scenarios::Value& p = spec.params;
   if (spec.type == "stand") {
     p.check_keys({"heading"});

@@ -1,5 +1,6 @@
 #include "agents/crowd/crowd.h"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 
@@ -80,6 +81,10 @@ double initial_heading(const scenarios::Component& behaviour, sim::Vec2 start, s
 Crowd::Crowd(const scenarios::Scenario& scenario, std::uint64_t seed)
     : scenario_(scenario), rng_(sim::derive_seed(seed, "crowd")) {
   sim::Rng attribute_rng(sim::derive_seed(seed, "attributes"));
+  {  // Check the crowd's distributions even when no person uses them (own stream: no shift).
+    sim::Rng check_rng(0);
+    sample_attributes(scenario.crowd.attributes, scenarios::Value{}, check_rng);
+  }
   for (const auto& spec : scenario.crowd.people) {
     if (spec.group >= 0) {
       const scenarios::Value& groups = scenario.crowd.groups;
@@ -114,12 +119,16 @@ Crowd::Crowd(const scenarios::Scenario& scenario, std::uint64_t seed)
       if (!scenario.crowd.people[members[k]].heading_given) initial_[members[k]].heading = plan.headings[k];
       widest = std::max(widest, attributes_[members[k]].radius);
     }
+    if (plan.o_space)
+      for (size_t m : members) standing_group_.push_back(m);
     if (plan.o_space && !members.empty()) {
       CrowdAgent zone;
       zone.is_zone = true;
       zone.group = static_cast<int>(g);
       zone.position = plan.o_space->centre;
-      zone.radius = std::max(0.1, plan.o_space->radius - widest - 0.05);
+      // Passers-by walk around the whole formation (o-space and the members on its rim), not
+      // between the members.
+      zone.radius = plan.o_space->radius + widest;
       zone.max_speed = 0;
       zones_.push_back(zone);
     }
@@ -264,8 +273,10 @@ void Crowd::run_sources(const sim::Snapshot& snap, CrowdCommand& cmd, std::vecto
     }
     while (snap.t + 1e-9 >= src.next_arrival) {
       size_t slot = src.pool.size();
-      for (size_t k = 0; k < src.pool.size() && slot == src.pool.size(); ++k)
-        if (!cmd.active[src.pool[k]]) slot = k;
+      for (size_t k = 0; k < src.pool.size() && slot == src.pool.size(); ++k) {
+        const size_t i = src.pool[k];  // free: absent now and not just removed by the sink
+        if (!cmd.active[i] && !snap.people[i].active) slot = k;
+      }
       if (slot == src.pool.size()) break;  // all out: wait for a free slot
       std::vector<Disc> others{{snap.robot.pose.position(), snap.robot.radius}};
       for (size_t j = 0; j < snap.people.size(); ++j)
@@ -311,6 +322,7 @@ CrowdCommand Crowd::step(const sim::Snapshot& snapshot, double dt) {
     a.max_speed = std::max(0.1, 1.5 * attributes_[i].preferred_speed);
     a.preferred_speed = attributes_[i].preferred_speed;
     a.group = p.group;
+    a.group_forces = std::find(standing_group_.begin(), standing_group_.end(), i) == standing_group_.end();
     a.ignores_robot = people_[i].reaction.ignores_robot();
     // Pooled people are asked only while present; everyone else always (replay decides itself
     // when its person is present).

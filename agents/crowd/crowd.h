@@ -58,6 +58,7 @@ class Crowd {
   std::vector<Person> people_;
   std::vector<Source> sources_;
   std::vector<CrowdAgent> zones_;  // conversation o-spaces
+  std::vector<size_t> standing_group_;  // members of conversation groups
   std::map<std::string, std::shared_ptr<void>> shared_;
   std::map<std::string, std::shared_ptr<const Tracks>> tracks_;
   std::unique_ptr<CrowdModel> model_;

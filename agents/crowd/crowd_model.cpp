@@ -23,8 +23,13 @@ std::vector<std::string> crowd_model_names() {
   return names;
 }
 
-std::unique_ptr<CrowdModel> make_crowd_model(const scenarios::Component& spec,
+std::unique_ptr<CrowdModel> make_crowd_model(const scenarios::Component& given,
                                              const sim::StaticMap& map) {
+  scenarios::Component spec = given;
+  if (spec.params.is_null()) {  // a bare name: no parameters
+    spec.params = scenarios::Value::empty_map();
+    spec.params.where = spec.where;
+  }
   for (const auto& [name, factory] : registry())
     if (spec.type == name) return factory(spec, map);
   std::string known;

@@ -26,6 +26,7 @@ struct CrowdAgent {
   double max_speed = 1.5;              // m/s, hard limit (ORCA's maxSpeed)
   double preferred_speed = 1.2;        // m/s, nominal walking speed (SFM's speed limit)
   int group = -1;                      // crowd group index, -1 when alone
+  bool group_forces = true;            // SFM group forces (walking groups, not conversations)
   bool active = true;
   bool is_robot = false;       // the robot: others avoid it; compute() never moves it
   bool ignores_robot = false;  // "impassive" people do not react to the robot at all

@@ -89,9 +89,15 @@ void Reaction::apply(const sim::PersonState& self, const sim::PersonAttributes& 
       break;
     case ReactionKind::kScared:
       if (d < kScaredDistance && d > 1e-9) {
-        // Flee: push the preferred velocity away from the robot, harder the closer it is.
+        // Flee away from the robot and off its line of travel (running ahead of it along its
+        // path would not get anyone out of its way), harder the closer it is.
         const double speed = kScaredSpeedFactor * attr.preferred_speed;
-        Vec2 v = intent.velocity - (1.0 - d / kScaredDistance) * 2.0 * speed * to_robot / d;
+        const Vec2 forward(std::cos(robot.pose.theta), std::sin(robot.pose.theta));
+        const Vec2 away = -to_robot / d;
+        Vec2 off_line = away - away.dot(forward) * forward;
+        if (off_line.norm() < 1e-6) off_line = Vec2(-forward.y(), forward.x());
+        const Vec2 flee = (away + 2.0 * off_line.normalized()).normalized();
+        Vec2 v = intent.velocity + (1.0 - d / kScaredDistance) * 2.0 * speed * flee;
         if (v.norm() > speed) v *= speed / v.norm();
         intent.velocity = v;
       }

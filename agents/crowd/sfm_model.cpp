@@ -65,11 +65,14 @@ class SfmModel : public CrowdModel {
  private:
   void prepare(const std::vector<CrowdAgent>& agents) {
     grid_.build(agents, params_.neighbour_distance);
+    zones_.clear();
+    for (size_t i = 0; i < agents.size(); ++i)
+      if (agents[i].is_zone && agents[i].active) zones_.push_back(i);
     groups_.clear();
     group_of_.assign(agents.size(), -1);
     for (size_t i = 0; i < agents.size(); ++i) {
       const CrowdAgent& a = agents[i];
-      if (!is_moved(a) || a.group < 0) continue;
+      if (!is_moved(a) || a.group < 0 || !a.group_forces) continue;
       size_t g = 0;
       while (g < groups_.size() && group_ids_[g] != a.group) ++g;
       if (g == groups_.size()) {
@@ -99,8 +102,9 @@ class SfmModel : public CrowdModel {
       force = -self.velocity / p.relaxation_time;
     }
     force += obstacle_force(self);
+    force += zone_force(agents, i);
     force += social_force(agents, i);
-    if (group_of_[i] >= 0) force += group_force(agents, i, desired_direction);
+    if (group_of_[i] >= 0 && self.group_forces) force += group_force(agents, i, desired_direction);
 
     Vec2 v = self.velocity + force * dt;
     const double limit = p.max_speed_factor * std::max(self.preferred_speed, desired_speed);
@@ -132,6 +136,22 @@ class SfmModel : public CrowdModel {
     return params_.obstacle_force_factor * std::exp(-distance / params_.obstacle_sigma) * diff / best;
   }
 
+  // A conversation's o-space is static: it repels like an obstacle, from its edge.
+  Vec2 zone_force(const std::vector<CrowdAgent>& agents, size_t i) const {
+    const CrowdAgent& self = agents[i];
+    Vec2 total(0, 0);
+    for (size_t z : zones_) {
+      if (!perceives(self, agents[z])) continue;
+      const Vec2 diff = self.position - agents[z].position;
+      const double centre_distance = diff.norm();
+      const double distance = centre_distance - agents[z].radius - self.radius;
+      if (centre_distance < 1e-9 || distance > params_.obstacle_distance) continue;
+      total += params_.obstacle_force_factor * std::exp(-distance / params_.obstacle_sigma) *
+               diff / centre_distance;
+    }
+    return total;
+  }
+
   // Moussaid et al. 2009 (lightsfm computeSocialForce).
   Vec2 social_force(const std::vector<CrowdAgent>& agents, size_t i) const {
     const CrowdAgent& self = agents[i];
@@ -139,7 +159,7 @@ class SfmModel : public CrowdModel {
     const double range_sq = p.neighbour_distance * p.neighbour_distance;
     Vec2 total(0, 0);
     grid_.for_each_near(self.position, p.neighbour_distance, [&](size_t j) {
-      if (j == i || !perceives(self, agents[j])) return;
+      if (j == i || !perceives(self, agents[j]) || agents[j].is_zone) return;
       const CrowdAgent& other = agents[j];
       const Vec2 diff = other.position - self.position;
       const double dist_sq = diff.squaredNorm();
@@ -216,6 +236,7 @@ class SfmModel : public CrowdModel {
   SfmParams params_;
   std::vector<sim::Segment> segments_;
   NeighbourGrid grid_;
+  std::vector<size_t> zones_;  // indices of o-space zones
   std::vector<GroupInfo> groups_;
   std::vector<int> group_ids_;  // crowd group index of groups_[g]
   std::vector<int> group_of_;   // (n_agents) index into groups_, -1 when alone

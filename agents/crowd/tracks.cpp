@@ -1,5 +1,6 @@
 #include "agents/crowd/tracks.h"
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
@@ -112,7 +113,10 @@ Tracks load_tracks(const std::string& path) {
 
 bool track_state(const std::vector<TrackSample>& track, double t, double time_scale,
                  sim::Vec2& position, sim::Vec2& velocity) {
-  if (track.empty() || t < track.front().time || t > track.back().time) return false;
+  // Step times are sums of dt: allow rounding at the ends of a track.
+  const double eps = 1e-9 * std::max(1.0, std::abs(t));
+  if (track.empty() || t < track.front().time - eps || t > track.back().time + eps) return false;
+  t = std::clamp(t, track.front().time, track.back().time);
   if (track.size() == 1) {
     position = track.front().position;
     velocity = sim::Vec2(0, 0);
