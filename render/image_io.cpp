@@ -1,0 +1,122 @@
+#include "render/image_io.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <opencv2/videoio.hpp>
+
+#include "sim/core/input_error.h"
+
+namespace socnav::render {
+namespace {
+
+cv::Mat to_bgr(const sim::Image& image) {
+  cv::Mat rgb(image.height, image.width, CV_8UC3, const_cast<std::uint8_t*>(image.rgb.data()));
+  cv::Mat bgr;
+  cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
+  return bgr;
+}
+
+void write(const std::string& path, const cv::Mat& mat) {
+  bool ok = false;
+  try {
+    ok = cv::imwrite(path, mat);
+  } catch (const cv::Exception& e) {
+    throw InputError({path}, std::string("cannot write image: ") + e.what());
+  }
+  if (!ok) throw InputError({path}, "cannot write image (does the folder exist?)");
+}
+
+}  // namespace
+
+void write_png(const std::string& path, const sim::Image& image) {
+  if (image.empty()) throw InputError({path}, "no image to write");
+  write(path, to_bgr(image));
+}
+
+void write_depth_png(const std::string& path, const std::vector<float>& depth, int width,
+                     int height) {
+  cv::Mat mm(height, width, CV_16UC1);
+  for (int y = 0; y < height; ++y) {
+    auto* row = mm.ptr<std::uint16_t>(y);
+    for (int x = 0; x < width; ++x) {
+      float d = depth[static_cast<size_t>(y) * width + x];
+      row[x] = std::isfinite(d) && d * 1000.0f < 65535.5f
+                   ? static_cast<std::uint16_t>(std::lround(d * 1000.0f))
+                   : 0;
+    }
+  }
+  write(path, mm);
+}
+
+void write_ids_png(const std::string& path, const std::vector<std::uint16_t>& ids, int width,
+                   int height) {
+  cv::Mat mat(height, width, CV_16UC1, const_cast<std::uint16_t*>(ids.data()));
+  write(path, mat);
+}
+
+sim::Image read_png(const std::string& path) {
+  cv::Mat bgr = cv::imread(path, cv::IMREAD_COLOR);
+  if (bgr.empty()) throw InputError({path}, "cannot read image");
+  cv::Mat rgb;
+  cv::cvtColor(bgr, rgb, cv::COLOR_BGR2RGB);
+  sim::Image image;
+  image.width = rgb.cols;
+  image.height = rgb.rows;
+  image.rgb.assign(rgb.data, rgb.data + rgb.total() * 3);
+  return image;
+}
+
+sim::Image side_by_side(const sim::Image& left, const sim::Image& right) {
+  sim::Image out;
+  out.width = left.width + right.width;
+  out.height = std::max(left.height, right.height);
+  out.rgb.assign(static_cast<size_t>(out.width) * out.height * 3, 24);
+  auto paste = [&](const sim::Image& img, int x0) {
+    const int y0 = (out.height - img.height) / 2;
+    for (int y = 0; y < img.height; ++y)
+      std::memcpy(&out.rgb[(static_cast<size_t>(y0 + y) * out.width + x0) * 3],
+                  &img.rgb[static_cast<size_t>(y) * img.width * 3], static_cast<size_t>(img.width) * 3);
+  };
+  paste(left, 0);
+  paste(right, left.width);
+  return out;
+}
+
+struct VideoWriter::Impl {
+  cv::VideoWriter writer;
+  int width = 0, height = 0;
+};
+
+VideoWriter::VideoWriter(const std::string& path, double fps)
+    : impl_(std::make_unique<Impl>()), path_(path), fps_(fps) {}
+
+VideoWriter::~VideoWriter() {
+  try {
+    close();
+  } catch (...) {
+  }
+}
+
+void VideoWriter::add(const sim::Image& frame) {
+  if (!impl_->writer.isOpened()) {
+    impl_->width = frame.width;
+    impl_->height = frame.height;
+    impl_->writer.open(path_, cv::VideoWriter::fourcc('m', 'p', '4', 'v'), fps_,
+                       cv::Size(frame.width, frame.height));
+    if (!impl_->writer.isOpened())
+      throw InputError({path_}, "cannot open video for writing (OpenCV without FFmpeg?)");
+  }
+  if (frame.width != impl_->width || frame.height != impl_->height)
+    throw std::invalid_argument("video frames must all have the same size");
+  impl_->writer.write(to_bgr(frame));
+  ++frames_;
+}
+
+void VideoWriter::close() {
+  if (impl_ && impl_->writer.isOpened()) impl_->writer.release();
+}
+
+}  // namespace socnav::render

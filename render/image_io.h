@@ -1,0 +1,44 @@
+#pragma once
+// Writing frames: PNG (colour, 16-bit depth in mm, 16-bit instance ids), side-by-side
+// composites, and MP4 video through OpenCV's VideoWriter.
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "sim/core/image.h"
+
+namespace socnav::render {
+
+// Each throws InputError naming the path when the file cannot be written.
+void write_png(const std::string& path, const sim::Image& image);
+// Depth (H x W, m) as 16-bit PNG in millimetres; 0 where there is nothing (+inf) or beyond
+// 65.535 m.
+void write_depth_png(const std::string& path, const std::vector<float>& depth, int width,
+                     int height);
+// Instance ids (H x W) as a 16-bit single-channel PNG, values unchanged.
+void write_ids_png(const std::string& path, const std::vector<std::uint16_t>& ids, int width,
+                   int height);
+// Reads a PNG back as RGB (tests, tools); throws InputError when it cannot.
+sim::Image read_png(const std::string& path);
+
+// `left` and `right` next to each other, vertically centred on a dark background.
+sim::Image side_by_side(const sim::Image& left, const sim::Image& right);
+
+// An MP4 file (codec mp4v). Every frame must have the size of the first one.
+class VideoWriter {
+ public:
+  VideoWriter(const std::string& path, double fps);
+  ~VideoWriter();
+  void add(const sim::Image& frame);
+  long frames() const { return frames_; }
+  void close();
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+  std::string path_;
+  double fps_;
+  long frames_ = 0;
+};
+
+}  // namespace socnav::render
