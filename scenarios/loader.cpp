@@ -247,8 +247,8 @@ PolicySpec parse_policy(const Value& v) {
 // at the largest radius their attribute distribution allows, so a file valid for one seed is
 // valid for all.
 
-constexpr double kDefaultPersonRadius =
-    0.25;  // m, the crowd's default (agents/crowd/attributes.cpp)
+// m, the crowd's default radius when no distribution is given (agents/crowd/attributes.cpp).
+constexpr double kDefaultPersonRadius = 0.25;
 
 double largest_radius(const Value* v, double fallback) {
   if (!v) return fallback;
