@@ -43,6 +43,8 @@ Episode::Episode(const scenarios::Scenario& scenario, const RunOptions& options)
 
   agents::PolicyOptions policy_options;
   policy_options.model_dir = options.model_dir;
+  policy_options.endpoint = options.endpoint;
+  policy_options.api_model = options.api_model;
   policy_options.seed = options.seed;
   policy_ = agents::make_policy(policy_name_, scenario.policy, scenario, policy_options);
   planner_ = agents::make_planner(options.planner);

@@ -38,6 +38,8 @@ struct RunOptions {
   std::string model_dir;     // model-backed policies; empty: embedded default
   FrameRenderer render_frame;   // required when the policy needs images
   DecisionObserver on_decision; // optional
+  std::string endpoint;      // openai-compatible policy: chat-completions URL; empty: the YAML's
+  std::string api_model;     // openai-compatible policy: request model name; empty: the YAML's
 };
 
 // Wall time per stage, summed over the episode (diagnostic; never part of the results).

@@ -42,6 +42,8 @@ class Policy {
 struct PolicyOptions {
   std::string model_dir;      // for model-backed policies; empty = the embedded default
   std::uint64_t seed = 0;     // episode seed (sampling, planner)
+  std::string endpoint;       // openai-compatible: chat-completions URL (overrides the YAML)
+  std::string api_model;      // openai-compatible: the request's model name (overrides the YAML)
 };
 
 // Registry keyed by the name used on the command line and in YAML; an unknown name throws

@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "agents/policies/baselines.h"
+#include "agents/policies/openai_policy.h"
 #include "agents/policies/oracle.h"
 
 namespace socnav::agents {
@@ -19,6 +20,9 @@ const std::vector<std::pair<std::string, Factory>>& factories() {
          return make_goal_straight_policy(spec);
        }},
       {"stop", [](const auto&, const auto&, const auto&) { return make_stop_policy(); }},
+      {"openai-compatible", [](const auto& spec, const auto&, const auto& options) {
+         return make_openai_policy(spec, options);
+       }},
       {"oracle", [](const auto& spec, const auto&, const auto&) {
          return make_oracle_policy(spec);
        }},

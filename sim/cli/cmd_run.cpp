@@ -22,6 +22,8 @@ struct RunArgs {
   double max_time = 0;
   bool profile = false;
   std::string model_dir;
+  std::string endpoint;
+  std::string api_model;
   std::string planner = "straight";
   std::string metrics_profile = eval::kDefaultProfile;
 };
@@ -34,6 +36,8 @@ int run(const RunArgs& a) {
   options.seed = a.seed;
   options.max_time = a.max_time;
   options.model_dir = a.model_dir;
+  options.endpoint = a.endpoint;
+  options.api_model = a.api_model;
   options.planner = a.planner;
   options.render_frame = default_frame_renderer();
   sim::EpisodeResult result = sim::run_episode(scenario, options);
@@ -73,6 +77,9 @@ CommandRegistrar reg("run", [](CLI::App& app) -> std::function<int()> {
   cmd->add_option("--out", args->out, "Output folder")->capture_default_str();
   cmd->add_option("--max-time", args->max_time, "Time limit in s (default: the scenario's)");
   cmd->add_option("--model", args->model_dir, "Model folder for model-backed policies");
+  cmd->add_option("--endpoint", args->endpoint,
+                  "openai-compatible policy: chat-completions server URL");
+  cmd->add_option("--api-model", args->api_model, "openai-compatible policy: model name to request");
   cmd->add_option("--planner", args->planner, "Planner name")->capture_default_str();
   cmd->add_flag("--profile", args->profile, "Print wall time per pipeline stage");
   cmd->add_option("--metrics-profile", args->metrics_profile,
