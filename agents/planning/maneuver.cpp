@@ -80,19 +80,16 @@ int resolve_target(const std::string& target, Maneuver maneuver, const PlanReque
     if (right && y >= 0) score += 100;
     if (ahead && x <= 0) score += 100;
     if (behind && x >= 0) score += 100;
-    if (!words.empty()) {
-      auto desc = words_of(p.description);
-      for (const auto& w : words)
-        if (!kStop.count(w) && std::find(desc.begin(), desc.end(), w) != desc.end()) score -= 10;
-    } else if (maneuver == Maneuver::kFollow) {
+    auto desc = words_of(p.description);
+    for (const auto& w : words)
+      if (!kStop.count(w) && std::find(desc.begin(), desc.end(), w) != desc.end()) score -= 50;
+    if (maneuver == Maneuver::kFollow) {
       // The person to follow: ahead along the route, walking the same way.
-      double along = rel.dot(route_direction);
-      if (along <= 0) score += 100;
+      if (!behind && rel.dot(route_direction) <= 0) score += 100;
       if (p.velocity.dot(route_direction) < 0.1) score += 20;
     } else if (maneuver == Maneuver::kYield) {
-      // The person to yield to: the one closing in fastest.
-      double closing = -p.velocity.dot(unit(rel, fwd));
-      if (closing <= 0.05) score += 20;
+      // The person to yield to: the one closing in.
+      if (-p.velocity.dot(unit(rel, fwd)) <= 0.05) score += 20;
     }
     if (best < 0 || score < best_score) {
       best = static_cast<int>(i);
@@ -147,9 +144,11 @@ ManeuverGoal shape_maneuver(const PlanRequest& r, const RouteField* route,
     case Maneuver::kVeerRight: {
       double side = r.action.maneuver == Maneuver::kVeerLeft ? 1.0 : -1.0;
       sim::Vec2 normal(-dir.y(), dir.x());
-      sim::Vec2 pick = ahead;
+      sim::Vec2 base = route ? route->lookahead(pos, std::min(look, cfg.veer_reach))
+                             : sim::Vec2(pos + std::min(look, cfg.veer_reach) * dir);
+      sim::Vec2 pick = base;
       for (double f : {1.0, 0.75, 0.5, 0.25}) {
-        sim::Vec2 c = ahead + side * f * cfg.veer_offset * normal;
+        sim::Vec2 c = base + side * f * cfg.veer_offset * normal;
         if (walls.point_free(c, keep)) {
           pick = c;
           break;

@@ -27,7 +27,8 @@ struct ManeuverGoal {
 
 // Tunables of the shaping; defaults are the documented values.
 struct ManeuverConfig {
-  double veer_offset = 0.8;       // m, sideways shift of the route point for veer
+  double veer_offset = 1.0;       // m, sideways shift of the route point for veer
+  double veer_reach = 2.5;        // m along the route to the shifted point (at most the lookahead)
   double turn_angle = 1.0472;     // rad (60 degrees) off the route direction for turn
   double turn_reach = 2.5;        // m, how far a turn aims
   double back_up_distance = 0.6;  // m

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <mutex>
+#include <optional>
 
 #include <ompl/base/ProblemDefinition.h>
 #include <ompl/base/SpaceInformation.h>
@@ -141,6 +142,7 @@ class SubgoalRegion : public ob::GoalSampleableRegion {
   double distanceGoal(const ob::State* s) const override { return (xy(s) - goal_).norm(); }
   void sampleGoal(ob::State* s) const override { set_xy(s, goal_.x(), goal_.y()); }
   unsigned int maxSampleCount() const override { return 1; }
+  const sim::Vec2& centre() const { return goal_; }
 
  private:
   sim::Vec2 goal_;
@@ -195,6 +197,12 @@ class OmplPlanner : public Planner {
   const RouteField& route_for(const PlanRequest& r);
   Plan plan_drive(const PlanRequest& r, const ManeuverGoal& g, const RouteField& route,
                   Clock::time_point deadline);
+  using Failure = std::pair<PlanStatus, std::string>;
+  std::optional<Failure> search(const ob::SpaceInformationPtr& si,
+                                const ob::ProblemDefinitionPtr& pdef,
+                                const ob::OptimizationObjectivePtr& objective,
+                                Clock::time_point deadline, std::uint64_t seed,
+                                std::vector<sim::Vec2>& points, bool& exact, Plan& out) const;
 
   OmplPlannerConfig config_;
   std::unique_ptr<RouteField> route_;
@@ -286,6 +294,62 @@ Plan OmplPlanner::plan(const PlanRequest& r) {
   return out;
 }
 
+// Runs the configured OMPL algorithm on the problem; fills the path's points and whether it
+// reaches the goal region, or returns why it failed.
+std::optional<OmplPlanner::Failure> OmplPlanner::search(
+    const ob::SpaceInformationPtr& si, const ob::ProblemDefinitionPtr& pdef,
+    const ob::OptimizationObjectivePtr& objective, Clock::time_point deadline,
+    std::uint64_t seed, std::vector<sim::Vec2>& points, bool& exact, Plan& out) const {
+  const sim::Vec2 goal = pdef->getGoal()->as<SubgoalRegion>()->centre();
+  auto seed32 = static_cast<std::uint32_t>(sim::derive_seed(seed, "ompl-planner") & 0xffffffffu);
+  ob::PlannerPtr planner;
+  if (config_.algorithm == "rrtstar") {
+    auto p = std::make_shared<SeededRRTstar>(si, seed32);
+    p->setRange(config_.range);
+    p->setGoalBias(config_.goal_bias);
+    planner = p;
+  } else if (config_.algorithm == "bitstar") {
+    planner = std::make_shared<og::BITstar>(si);
+  } else if (config_.algorithm == "prmstar") {
+    planner = std::make_shared<og::PRMstar>(si);
+  } else {
+    return Failure{PlanStatus::kFailedStop, "unknown OMPL algorithm '" + config_.algorithm + "'"};
+  }
+
+  std::atomic<int> iterations{0};
+  std::atomic<bool> timed_out{false};
+  const int max_iterations = config_.max_iterations;
+  ob::PlannerTerminationCondition ptc([&] {
+    if (iterations.fetch_add(1) + 1 >= max_iterations) return true;
+    if (Clock::now() >= deadline) {
+      timed_out = true;
+      return true;
+    }
+    return false;
+  });
+  ob::PlannerStatus status;
+  try {
+    planner->setProblemDefinition(pdef);
+    planner->setup();
+    status = planner->solve(ptc);
+  } catch (const ompl::Exception& e) {
+    return Failure{PlanStatus::kFailedStop, std::string("ompl: ") + e.what()};
+  }
+  if (timed_out && !config_.anytime) return Failure{PlanStatus::kTimeoutStop, "planning budget spent"};
+  out.iterations = iterations;
+  exact = status == ob::PlannerStatus::EXACT_SOLUTION || pdef->hasExactSolution();
+  if (!exact && status != ob::PlannerStatus::APPROXIMATE_SOLUTION && !pdef->hasSolution())
+    return Failure{PlanStatus::kFailedStop, std::string("no path: ") + status.asString()};
+
+  og::PathGeometric path(*pdef->getSolutionPath()->as<og::PathGeometric>());
+  for (size_t i = 0; i < path.getStateCount(); ++i) points.push_back(xy(path.getState(i)));
+  double end_gap = (points.back() - goal).norm();
+  if (!exact && end_gap > (xy(pdef->getStartState(0)) - goal).norm() - 0.2)
+    return Failure{PlanStatus::kFailedStop, "no progress toward the sub-goal"};
+  out.cost = path.cost(objective).value();
+  return std::nullopt;
+}
+
 Plan OmplPlanner::plan_drive(const PlanRequest& r, const ManeuverGoal& g, const RouteField& route,
                              Clock::time_point deadline) {
   Plan out;
@@ -349,53 +413,30 @@ Plan OmplPlanner::plan_drive(const PlanRequest& r, const ManeuverGoal& g, const 
                                                      r.robot.pose.theta, turn_weight);
   pdef->setOptimizationObjective(objective);
 
-  auto seed32 = static_cast<std::uint32_t>(sim::derive_seed(r.seed, "ompl-planner") & 0xffffffffu);
-  ob::PlannerPtr planner;
-  if (config_.algorithm == "rrtstar") {
-    auto p = std::make_shared<SeededRRTstar>(si, seed32);
-    p->setRange(config_.range);
-    p->setGoalBias(config_.goal_bias);
-    planner = p;
-  } else if (config_.algorithm == "bitstar") {
-    planner = std::make_shared<og::BITstar>(si);
-  } else if (config_.algorithm == "prmstar") {
-    planner = std::make_shared<og::PRMstar>(si);
-  } else {
-    return fail(PlanStatus::kFailedStop, "unknown OMPL algorithm '" + config_.algorithm + "'");
-  }
-
-  std::atomic<int> iterations{0};
-  std::atomic<bool> timed_out{false};
-  const int max_iterations = config_.max_iterations;
-  ob::PlannerTerminationCondition ptc([&] {
-    if (iterations.fetch_add(1) + 1 >= max_iterations) return true;
-    if (Clock::now() >= deadline) {
-      timed_out = true;
-      return true;
-    }
-    return false;
-  });
-  ob::PlannerStatus status;
-  try {
-    planner->setProblemDefinition(pdef);
-    planner->setup();
-    status = planner->solve(ptc);
-  } catch (const ompl::Exception& e) {
-    return fail(PlanStatus::kFailedStop, std::string("ompl: ") + e.what());
-  }
-  if (timed_out && !config_.anytime) return fail(PlanStatus::kTimeoutStop, "planning budget spent");
-  out.iterations = iterations;
-  bool exact = status == ob::PlannerStatus::EXACT_SOLUTION || pdef->hasExactSolution();
-  if (!exact && status != ob::PlannerStatus::APPROXIMATE_SOLUTION && !pdef->hasSolution())
-    return fail(PlanStatus::kFailedStop, std::string("no path: ") + status.asString());
-
-  og::PathGeometric path(*pdef->getSolutionPath()->as<og::PathGeometric>());
+  // The direct segment, when it is valid and touches no personal space, is the optimum of the
+  // objective (shortest, cost rate exactly 1) up to the start-turn term: skip the search.
   std::vector<sim::Vec2> points;
-  for (size_t i = 0; i < path.getStateCount(); ++i) points.push_back(xy(path.getState(i)));
-  double end_gap = (points.back() - g.subgoal).norm();
-  if (!exact && end_gap > (start - g.subgoal).norm() - 0.2)
-    return fail(PlanStatus::kFailedStop, "no progress toward the sub-goal");
-  out.cost = path.cost(objective).value();
+  bool direct = false;
+  double leave = std::atan2(g.subgoal.y() - start.y(), g.subgoal.x() - start.x());
+  if (std::abs(sim::wrap_angle(leave - r.robot.pose.theta)) < 0.5) {
+    ob::ScopedState<ob::RealVectorStateSpace> sg(space);
+    sg[0] = g.subgoal.x();
+    sg[1] = g.subgoal.y();
+    if (si->checkMotion(s0.get(), sg.get())) {
+      double social = 0;
+      const int n = std::max(2, static_cast<int>(std::ceil((g.subgoal - start).norm() / 0.1)));
+      for (int i = 0; i <= n; ++i) social += geo->social(start + (g.subgoal - start) * (double(i) / n));
+      direct = social < 1e-6;
+    }
+  }
+  bool exact = true;
+  if (direct) {
+    points = {start, g.subgoal};
+    out.cost = (g.subgoal - start).norm();
+    out.note = "direct";
+  } else if (auto failed = search(si, pdef, objective, deadline, r.seed, points, exact, out)) {
+    return fail(failed->first, failed->second);
+  }
 
   // Smooth for the unicycle: shortcuts (valid and no costlier), then corners rounded with the
   // turning radius the cruise speed allows within the yaw-rate budget.

@@ -48,7 +48,7 @@ class RouteField {
   double h_ = 0.1;
   double x0_ = 0, y0_ = 0;  // m, lower-left corner of cell (0, 0)
   int nx_ = 0, ny_ = 0;
-  std::vector<float> cost_;  // (ny x nx) m to the goal, +inf blocked or unreachable
+  std::vector<double> cost_;  // (ny x nx) m to the goal, +inf blocked or unreachable
 };
 
 }  // namespace socnav::agents

@@ -72,6 +72,8 @@ struct OracleScorer::Impl {
     const double a = lim.max_acceleration, alpha = lim.max_angular_acceleration;
     const int steps = static_cast<int>(std::lround(c.horizon / c.dt));
     double safety = 0, prox = 0, collision = 0, reversed = 0;
+    bool reached = false;
+    const bool final_goal = (g.subgoal - route.goal()).norm() < 1e-9;
     for (int k = 1; k <= steps; ++k) {
       double v_des = 0, w_des = 0;
       sim::Vec2 pos = pose.position();
@@ -84,7 +86,14 @@ struct OracleScorer::Impl {
         case ManeuverGoal::Kind::kDrive: {
           sim::Vec2 to = g.subgoal - pos;
           double dist = to.norm();
-          if (dist > g.tolerance) {
+          if (dist <= g.tolerance) reached = true;
+          if (reached && !final_goal) {
+            // Past a sub-goal that is not the goal: carry on along its heading (the next
+            // decision would plan on from there).
+            w_des = std::clamp(2.5 * sim::wrap_angle(g.heading - pose.theta),
+                               -lim.max_angular_speed, lim.max_angular_speed);
+            v_des = g.speed;
+          } else if (!reached) {
             double err = sim::wrap_angle(std::atan2(to.y(), to.x()) - pose.theta);
             w_des = std::clamp(2.5 * err, -lim.max_angular_speed, lim.max_angular_speed);
             v_des = g.speed * std::max(0.0, std::cos(err));

@@ -22,7 +22,7 @@
 namespace socnav::agents {
 
 struct OracleConfig {
-  double horizon = 3.0;        // s, rollout length
+  double horizon = 4.0;        // s, rollout length
   double dt = 0.1;             // s, rollout step
   double collision = 100.0;    // cost of a contact, plus the same per s of remaining horizon
   double safety = 30.0;        // cost per m^2 of gap below safe_gap, per s

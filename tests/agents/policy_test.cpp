@@ -1,0 +1,185 @@
+// Policies: the oracle's choices on hand-made scenes, the oracle in closed loop on the canonical
+// frontal-approach, robot-overtaking and crossing (intersection) scenarios over 20 seeds, the
+// reactive baselines, parameter errors, and determinism of every policy (same seed, same
+// trajectory bytes, also with two episodes running on two threads).
+#include <gtest/gtest.h>
+
+#include <thread>
+
+#include "agents/policies/baselines.h"
+#include "agents/policies/oracle.h"
+#include "scenarios/scenario.h"
+#include "sim/episode.h"
+#include "sim/episode_output.h"
+
+namespace socnav::agents {
+namespace {
+
+std::string canonical(const std::string& name) {
+  return std::string(SOCNAV_SOURCE_DIR) + "/scenarios/canonical/" + name + ".yaml";
+}
+
+const char* kCorridor = R"(
+format: socnav/scenario@1
+name: corridor
+map:
+  walls:
+    - [[0, -1.5], [14, -1.5], [14, 1.5], [0, 1.5], [0, -1.5]]
+robot:
+  start: [1.0, 0.0, 0.0]
+  goal: [13.0, 0.0]
+crowd:
+  model: simple
+time_limit: 30
+decision_period: 0.5
+policy:
+  name: oracle
+)";
+
+sim::Snapshot scene(const scenarios::Scenario& s, std::vector<sim::PersonState> people) {
+  sim::Snapshot snap;
+  snap.robot.pose = s.robot.start;
+  snap.robot.radius = s.robot.radius;
+  snap.robot.v = 0.6;
+  for (size_t i = 0; i < people.size(); ++i) {
+    people[i].id = static_cast<int>(i);
+    snap.people.push_back(people[i]);
+    snap.attributes.push_back({});
+  }
+  return snap;
+}
+
+sim::PersonState person(double x, double y, double vx, double vy) {
+  sim::PersonState p;
+  p.position = {x, y};
+  p.velocity = {vx, vy};
+  p.heading = std::atan2(vy, vx);
+  return p;
+}
+
+TEST(Oracle, ChoosesSensibleActionsOnHandMadeScenes) {
+  auto s = scenarios::load_scenario_text(kCorridor, "corridor.yaml");
+  OracleScorer oracle;
+  // Nobody around: keep going at moderate speed.
+  EXPECT_EQ(oracle.choose(scene(s, {}), s).action,
+            (Action{Maneuver::kContinueForward, Speed::kModerate, ""}));
+  // Someone walking straight at the robot, 7 m away: get out of the way early, by the right.
+  Action headon = oracle.choose(scene(s, {person(8.0, 0.0, -1.2, 0.0)}), s).action;
+  EXPECT_TRUE(headon.maneuver == Maneuver::kVeerRight || headon.maneuver == Maneuver::kTurnRight)
+      << format_action(headon);
+  // Someone about to cross right in front: slow down, yield or stop, not carry on at speed.
+  Action crossing = oracle.choose(scene(s, {person(2.2, -1.2, 0.0, 1.2)}), s).action;
+  EXPECT_NE(crossing, (Action{Maneuver::kContinueForward, Speed::kModerate, ""}))
+      << format_action(crossing);
+  EXPECT_NE(crossing.speed, Speed::kModerate) << format_action(crossing);
+  // The choice is a function of the scene: the same scene, the same answer, every time.
+  for (int i = 0; i < 3; ++i)
+    EXPECT_EQ(OracleScorer().choose(scene(s, {person(8.0, 0.0, -1.2, 0.0)}), s).action, headon);
+  // Scores are reported for every candidate, in preference order.
+  auto choice = oracle.choose(scene(s, {}), s);
+  EXPECT_GE(choice.scores.size(), 10u);
+  EXPECT_EQ(choice.scores.front().first, choice.action);
+}
+
+struct Outcome {
+  sim::Outcome outcome;
+  bool collided = false;
+};
+
+Outcome run(const scenarios::Scenario& s, const std::string& policy, std::uint64_t seed,
+            const std::string& planner = kDefaultPlanner) {
+  sim::RunOptions o;
+  o.policy = policy;
+  o.seed = seed;
+  o.planner = planner;
+  auto result = sim::run_episode(s, o);
+  Outcome out{result.log.outcome};
+  for (const auto& e : result.log.events)
+    if (e.kind == sim::EventKind::kCollisionPerson || e.kind == sim::EventKind::kCollisionWall)
+      out.collided = true;
+  return out;
+}
+
+TEST(Oracle, SucceedsOnCanonicalScenariosOver20Seeds) {
+  for (const char* name : {"frontal_approach", "robot_overtaking", "intersection_no_gesture"}) {
+    auto s = scenarios::load_scenario(canonical(name));
+    int success = 0;
+    for (std::uint64_t seed = 0; seed < 20; ++seed) {
+      Outcome o = run(s, "oracle", seed);
+      EXPECT_FALSE(o.collided) << name << " seed " << seed;
+      if (o.outcome == sim::Outcome::kSuccess) ++success;
+    }
+    EXPECT_EQ(success, 20) << name;
+  }
+}
+
+TEST(Policies, BaselinesReachTheGoalOfAnEmptyCorridor) {
+  auto s = scenarios::load_scenario_text(kCorridor, "corridor.yaml");
+  for (const char* p : {"goal-straight", "social-force", "orca", "oracle"})
+    EXPECT_EQ(run(s, p, 0).outcome, sim::Outcome::kSuccess) << p;
+}
+
+std::string csv(const scenarios::Scenario& s, const std::string& policy, std::uint64_t seed) {
+  sim::RunOptions o;
+  o.policy = policy;
+  o.seed = seed;
+  o.max_time = 12;
+  return sim::trajectory_csv(sim::run_episode(s, o).log);
+}
+
+TEST(Policies, DeterministicForAnySeedAndThreadCount) {
+  auto s = scenarios::load_scenario(canonical("frontal_approach"));
+  for (const std::string p : {"goal-straight", "stop", "oracle", "social-force", "orca"}) {
+    std::string first = csv(s, p, 3);
+    EXPECT_EQ(first, csv(s, p, 3)) << p;
+    std::string a, b;
+    std::thread ta([&] { a = csv(s, p, 3); });
+    std::thread tb([&] { b = csv(s, p, 3); });
+    ta.join();
+    tb.join();
+    EXPECT_EQ(first, a) << p;
+    EXPECT_EQ(first, b) << p;
+  }
+}
+
+TEST(Policies, DecisionsAreCanonicalSentences) {
+  auto s = scenarios::load_scenario(canonical("frontal_approach"));
+  for (const char* p : {"oracle", "social-force", "orca", "goal-straight"}) {
+    sim::RunOptions o;
+    o.policy = p;
+    o.max_time = 6;
+    auto log = sim::run_episode(s, o).log;
+    ASSERT_FALSE(log.decisions.empty());
+    for (const auto& d : log.decisions) {
+      ParseResult r = parse_action(d.text);
+      EXPECT_TRUE(r.ok) << p << ": " << d.text;
+      EXPECT_EQ(r.confidence, 1.0) << p << ": " << d.text;
+    }
+  }
+}
+
+TEST(Policies, BadParametersAreInputErrors) {
+  auto s = scenarios::load_scenario_text(kCorridor, "corridor.yaml");
+  auto with = [&](const std::string& name, const std::string& params) {
+    std::string yaml = kCorridor;
+    yaml.replace(yaml.find("  name: oracle"), 14, "  name: " + name + "\n  " + params);
+    return scenarios::load_scenario_text(yaml, "bad.yaml");
+  };
+  for (auto [name, params] : std::vector<std::pair<std::string, std::string>>{
+           {"oracle", "horizon: -1"}, {"oracle", "colour: red"},
+           {"social-force", "speed: warp"}, {"orca", "model: {time_horizon: -3}"}}) {
+    auto bad = with(name, params);
+    EXPECT_THROW(make_policy(name, bad.policy, bad, {}), InputError) << name << " " << params;
+  }
+}
+
+TEST(Policies, VelocityMapsToNearestAction) {
+  EXPECT_EQ(action_from_velocity(0.0, 0.0, 0.5).maneuver, Maneuver::kStop);
+  EXPECT_EQ(action_from_velocity(0.6, 0.0, 0.5), (Action{Maneuver::kContinueForward, Speed::kModerate, ""}));
+  EXPECT_EQ(action_from_velocity(0.3, 0.5, 0.5), (Action{Maneuver::kVeerLeft, Speed::kSlow, ""}));
+  EXPECT_EQ(action_from_velocity(0.9, -1.5, 0.5), (Action{Maneuver::kTurnRight, Speed::kFast, ""}));
+  EXPECT_EQ(action_from_velocity(-0.2, 0.0, 0.5).maneuver, Maneuver::kBackUp);
+}
+
+}  // namespace
+}  // namespace socnav::agents
