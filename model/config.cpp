@@ -156,9 +156,10 @@ VisionConfig parse_vision_config(const json& j_in, const std::string& where) {
   if (c.hidden_size % c.num_heads != 0)
     fail(where, "hidden_size " + std::to_string(c.hidden_size) +
                     " is not a multiple of num_attention_heads " + std::to_string(c.num_heads));
-  if (c.image_size % c.patch_size != 0)
-    fail(where, "image_size " + std::to_string(c.image_size) +
-                    " is not a multiple of patch_size " + std::to_string(c.patch_size));
+  // No multiple required: the patch conv floors (SigLIP so400m: 384 px / 14 = 27 patches).
+  if (c.image_size < c.patch_size)
+    fail(where, "image_size " + std::to_string(c.image_size) + " is smaller than patch_size " +
+                    std::to_string(c.patch_size));
   return c;
 }
 
@@ -479,9 +480,9 @@ void VlmConfig::validate(const std::string& where) const {
       vision_feature_select_strategy != "cls_patch")
     fail(where, "vision_feature_select_strategy \"" + vision_feature_select_strategy +
                     "\" is not supported (known: patch, full, cls_patch)");
-  if (processor.out_height() % vision.patch_size || processor.out_width() % vision.patch_size)
+  if (processor.out_height() < vision.patch_size || processor.out_width() < vision.patch_size)
     fail(where, "image size " + std::to_string(processor.out_height()) + "x" +
-                    std::to_string(processor.out_width()) + " is not a multiple of patch size " +
+                    std::to_string(processor.out_width()) + " is smaller than the patch size " +
                     std::to_string(vision.patch_size));
   if (vision.arch != VisionArch::kDinov2 &&
       (processor.out_height() != vision.image_size || processor.out_width() != vision.image_size))

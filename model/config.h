@@ -31,7 +31,7 @@ struct VisionConfig {
   double layerscale_value = 1;   // DINOv2 initial layer scale (random init only)
 
   bool has_cls() const { return arch != VisionArch::kSiglip; }
-  int grid() const { return image_size / patch_size; }   // patches per side
+  int grid() const { return image_size / patch_size; }   // patches per side (floored)
   int num_patches() const { return grid() * grid(); }
   int num_positions() const { return num_patches() + (has_cls() ? 1 : 0); }
   int head_dim() const { return hidden_size / num_heads; }

@@ -118,9 +118,7 @@ at::Tensor VisionTower::embeddings(const at::Tensor& pixels) const {
     throw std::invalid_argument("VisionTower: pixel values must be (B, " +
                                 std::to_string(config_.num_channels) + ", H, W)");
   const int64_t b = pixels.size(0), p = config_.patch_size;
-  const int64_t gh = pixels.size(2) / p, gw = pixels.size(3) / p;
-  if (gh * p != pixels.size(2) || gw * p != pixels.size(3))
-    throw std::invalid_argument("VisionTower: image size is not a multiple of the patch size");
+  const int64_t gh = pixels.size(2) / p, gw = pixels.size(3) / p;  // the conv floors
   at::Tensor x = at::conv2d(pixels, patch_weight_, patch_bias_, {p, p});  // (B, hidden, gh, gw)
   x = x.flatten(2).transpose(1, 2);                                       // (B, N, hidden)
   const int64_t hidden = x.size(2);

@@ -193,6 +193,10 @@ TEST(Blocks, SiglipEmbeddingsArePatchConvPlusPositions) {
   at::Tensor px = randn({2, 3, 32, 32}, 12);
   at::Tensor expected = patch_embed_reference(px, w, b, 8) + pos.unsqueeze(0);
   expect_close(tower.forward(px), expected, 1e-4);  // no CLS: 16 tokens
+  // Sizes that are not a multiple of the patch floor, like so400m's 384 px / 14 = 27.
+  c.image_size = 36;
+  VisionTower floored(c, 0);
+  EXPECT_EQ(floored.forward(randn({1, 3, 36, 36}, 13)).size(1), 16);
 }
 
 // One pre-LN block written out by hand.

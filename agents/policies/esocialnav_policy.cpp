@@ -1,0 +1,118 @@
+#include "agents/policies/esocialnav_policy.h"
+
+#include <chrono>
+
+#include "model/esocialnav.h"
+#include "sim/core/input_error.h"
+#include "sim/core/rng.h"
+
+namespace socnav::agents {
+namespace {
+
+constexpr const char* kActionQuestion = "What should the robot do?";
+// The five SNEI question kinds in dialog order, worded as our dataset asks them
+// (sim/dataset/annotator.h kQuestions; agents may not depend on sim, so they are repeated here).
+const std::vector<std::string> kFiveQuestions = {
+    "What do you perceive from the image?",
+    "What do you predict these humans will do next?",
+    "How do these humans affect the robot's path?",
+    kActionQuestion,
+    "Why should the robot take this action?",
+};
+
+class EsocialnavPolicy : public Policy {
+ public:
+  EsocialnavPolicy(const scenarios::PolicySpec& spec, const PolicyOptions& options) {
+    const auto& p = spec.params;
+    p.check_keys({"model", "dialog", "question", "max_new_tokens", "budget_s", "temperature",
+                  "top_p", "threads", "task_prompt"});
+    std::string question = p.string("question", kActionQuestion);
+    questions_ = {question};
+    if (const auto* dialog = p.find("dialog")) {
+      if (dialog->is_list()) {
+        questions_.clear();
+        for (const auto& q : dialog->list) questions_.push_back(q.as_string());
+        if (questions_.empty()) dialog->fail("expected at least one question");
+      } else if (dialog->as_bool()) {
+        questions_ = kFiveQuestions;
+      }
+    }
+    action_turn_ = questions_.size() - 1;
+    for (size_t i = 0; i < questions_.size(); ++i)
+      if (questions_[i] == question) action_turn_ = i;
+    generation_.max_new_tokens = static_cast<int>(p.integer("max_new_tokens", 128, 1, 4096));
+    generation_.temperature = p.number("temperature", 0.0, 0.0, 10.0);
+    generation_.top_p = p.number("top_p", 1.0, 0.01, 1.0);
+    seed_ = sim::derive_seed(options.seed, "esocialnav");
+    budget_s_ = p.number("budget_s", 0.0, 0.0, 3600.0);
+
+    model::EsocialnavLoadOptions load;
+    load.threads = static_cast<int>(p.integer("threads", 2, 1, 64));
+    load.task_system_prompt = p.boolean("task_prompt", false);
+    std::string dir = !options.model_dir.empty() ? options.model_dir
+                      : p.has("model")           ? p.string("model", "")
+                                                 : model::default_model_dir();
+    try {
+      model_ = model::EsocialnavModel::load(dir, load);
+    } catch (const InputError& e) {
+      throw InputError(e.where(), e.message() +
+                                      " (esocialnav policy: pass --model DIR, or train the "
+                                      "embedded model into model/weights/esocialnav-tiny/; "
+                                      "see docs/model.md)");
+    }
+  }
+
+  std::string name() const override { return "esocialnav"; }
+  bool needs_image() const override { return true; }
+
+  Decision decide(const Observation& obs) override {
+    Decision d;
+    d.action = {Maneuver::kStop, Speed::kNone, ""};
+    if (!obs.image || obs.image->empty()) {
+      d.status = "no camera frame (the esocialnav policy needs the renderer)";
+      d.text = format_action(d.action);
+      return d;
+    }
+    model::GenerationOptions gen = generation_;
+    gen.seed = sim::derive_seed(seed_, "decision" + std::to_string(decisions_++));
+    if (budget_s_ > 0)
+      gen.deadline = std::chrono::steady_clock::now() +
+                     std::chrono::microseconds(static_cast<long long>(budget_s_ * 1e6));
+    model::AskTimings t;
+    std::vector<std::string> answers = model_->ask_dialog(*obs.image, questions_, gen, &t);
+    d.text = action_turn_ < answers.size() ? answers[action_turn_] : std::string();
+    d.timings_ms = {{"image_ms", t.image_ms},       {"prefill_ms", t.prefill_ms},
+                    {"decode_ms", t.decode_ms},     {"total_ms", t.total_ms},
+                    {"prompt_tokens", t.prompt_tokens}, {"generated_tokens", t.generated_tokens}};
+    if (action_turn_ >= answers.size()) {
+      d.status = "model: " + t.status + " before the action question";
+      return d;
+    }
+    ParseResult parsed = parse_action(d.text);
+    if (!parsed.ok) {
+      d.status = "unparseable answer (" + parsed.status + "); stopping";
+      return d;
+    }
+    d.action = parsed.action;
+    if (t.status == "deadline") d.status = "deadline: answer cut short";
+    return d;
+  }
+
+ private:
+  std::unique_ptr<model::EsocialnavModel> model_;
+  std::vector<std::string> questions_;
+  size_t action_turn_ = 0;
+  model::GenerationOptions generation_;
+  std::uint64_t seed_ = 0;
+  std::uint64_t decisions_ = 0;
+  double budget_s_ = 0;
+};
+
+}  // namespace
+
+std::unique_ptr<Policy> make_esocialnav_policy(const scenarios::PolicySpec& spec,
+                                               const PolicyOptions& options) {
+  return std::make_unique<EsocialnavPolicy>(spec, options);
+}
+
+}  // namespace socnav::agents
