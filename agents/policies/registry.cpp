@@ -6,6 +6,7 @@
 
 #include "agents/policies/baselines.h"
 #include "agents/policies/openai_policy.h"
+#include "agents/policies/esocialnav_policy.h"
 #include "agents/policies/oracle.h"
 
 namespace socnav::agents {
@@ -22,6 +23,9 @@ const std::vector<std::pair<std::string, Factory>>& factories() {
       {"stop", [](const auto&, const auto&, const auto&) { return make_stop_policy(); }},
       {"openai-compatible", [](const auto& spec, const auto&, const auto& options) {
          return make_openai_policy(spec, options);
+       }},
+      {"esocialnav", [](const auto& spec, const auto&, const auto& options) {
+         return make_esocialnav_policy(spec, options);
        }},
       {"oracle", [](const auto& spec, const auto&, const auto&) {
          return make_oracle_policy(spec);
