@@ -27,145 +27,156 @@ std::string error_of(const std::function<void()>& f) {
   return "(no error)";
 }
 
-TEST(Vary, NothingToVaryGivesOneEmptyVariation) {
-  auto v = expand_vary(Value{}, Value{});
-  ASSERT_EQ(v.size(), 1u);
-  EXPECT_EQ(v[0].label, "");
-  EXPECT_TRUE(v[0].overrides.map.empty());
-}
-
-TEST(Vary, GridIsCartesianProductLastAxisFastest) {
-  auto v =
-      expand_vary(yaml("robot.max_speed: [0.5, 1.0]\ncrowd.model: [sfm, orca, simple]\n"), Value{});
-  ASSERT_EQ(v.size(), 6u);
-  EXPECT_EQ(v[0].label, "robot.max_speed=0.5,crowd.model=sfm");
-  EXPECT_EQ(v[1].label, "robot.max_speed=0.5,crowd.model=orca");
-  EXPECT_EQ(v[3].label, "robot.max_speed=1.0,crowd.model=sfm");
-  EXPECT_EQ(v[5].label, "robot.max_speed=1.0,crowd.model=simple");
-  ASSERT_EQ(v[5].overrides.map.size(), 2u);
-  EXPECT_EQ(v[5].overrides.map[0].first, "robot.max_speed");
-  EXPECT_EQ(v[5].overrides.map[1].second.scalar, "simple");
-}
-
-TEST(Vary, RandomSamplesAreSeededInRangeAndIndependentPerAxis) {
-  auto a =
-      expand_vary(yaml("robot.max_speed: {uniform: [0.5, 1.5]}\nsamples: 5\nseed: 3\n"), Value{});
-  auto b =
-      expand_vary(yaml("robot.max_speed: {uniform: [0.5, 1.5]}\nsamples: 5\nseed: 3\n"), Value{});
-  auto c =
-      expand_vary(yaml("robot.max_speed: {uniform: [0.5, 1.5]}\nsamples: 5\nseed: 4\n"), Value{});
-  // Adding another random axis does not change the draws of the first.
-  auto d = expand_vary(yaml("robot.max_speed: {uniform: [0.5, 1.5]}\n"
-                            "robot.radius: {choice: [0.2, 0.3]}\nsamples: 5\nseed: 3\n"),
-                       Value{});
-  ASSERT_EQ(a.size(), 5u);
-  ASSERT_EQ(d.size(), 5u);
-  bool differs = false;
-  for (size_t i = 0; i < 5; ++i) {
-    double x = a[i].overrides.map[0].second.as_number();
-    EXPECT_GE(x, 0.5);
-    EXPECT_LE(x, 1.5);
-    EXPECT_EQ(a[i].label, b[i].label);
-    EXPECT_EQ(a[i].overrides.map[0].second.scalar, d[i].overrides.map[0].second.scalar);
-    differs = differs || a[i].label != c[i].label;
-    EXPECT_NE(a[i].label.find("sample=" + std::to_string(i)), std::string::npos);
+// Grouped into few tests (few processes under ctest); each case is a SCOPED_TRACE.
+TEST(Vary, Expansion) {
+  {
+    SCOPED_TRACE("NothingToVaryGivesOneEmptyVariation");
+    auto v = expand_vary(Value{}, Value{});
+    ASSERT_EQ(v.size(), 1u);
+    EXPECT_EQ(v[0].label, "");
+    EXPECT_TRUE(v[0].overrides.map.empty());
   }
-  EXPECT_TRUE(differs) << "another seed must give other draws";
-  EXPECT_EQ(a[0].label, "robot.max_speed=" + a[0].overrides.map[0].second.scalar + ",sample=0");
-}
-
-TEST(Vary, GridTimesSamplesAndOtherDistributions) {
-  auto v =
-      expand_vary(yaml("robot.max_speed: [0.5, 1.0]\n"
-                       "crowd.attributes.preferred_speed: {normal: [1.2, 0.5], clip: [1.0, 1.3]}\n"
-                       "robot.goal_radius: {integer: [1, 3]}\nsamples: 3\n"),
-                  Value{});
-  ASSERT_EQ(v.size(), 6u);
-  for (const auto& x : v) {
-    double s = x.overrides.map[1].second.as_number();
-    EXPECT_GE(s, 1.0);
-    EXPECT_LE(s, 1.3);
-    double r = x.overrides.map[2].second.as_number();
-    EXPECT_TRUE(r == 1 || r == 2 || r == 3);
+  {
+    SCOPED_TRACE("GridIsCartesianProductLastAxisFastest");
+    auto v = expand_vary(yaml("robot.max_speed: [0.5, 1.0]\ncrowd.model: [sfm, orca, simple]\n"),
+                         Value{});
+    ASSERT_EQ(v.size(), 6u);
+    EXPECT_EQ(v[0].label, "robot.max_speed=0.5,crowd.model=sfm");
+    EXPECT_EQ(v[1].label, "robot.max_speed=0.5,crowd.model=orca");
+    EXPECT_EQ(v[3].label, "robot.max_speed=1.0,crowd.model=sfm");
+    EXPECT_EQ(v[5].label, "robot.max_speed=1.0,crowd.model=simple");
+    ASSERT_EQ(v[5].overrides.map.size(), 2u);
+    EXPECT_EQ(v[5].overrides.map[0].first, "robot.max_speed");
+    EXPECT_EQ(v[5].overrides.map[1].second.scalar, "simple");
   }
-  EXPECT_EQ(v[2].overrides.map[0].second.scalar, "0.5");
-  EXPECT_EQ(v[3].overrides.map[0].second.scalar, "1.0");
-}
-
-TEST(Vary, UniformPointDrawsInsideTheBox) {
-  auto v = expand_vary(yaml("crowd.people[0].start: {uniform: [[1, -2], [3, -1]]}\nsamples: 4\n"),
-                       Value{});
-  ASSERT_EQ(v.size(), 4u);
-  for (const auto& x : v) {
-    sim::Vec2 p = x.overrides.map[0].second.as_point();
-    EXPECT_GE(p.x(), 1);
-    EXPECT_LE(p.x(), 3);
-    EXPECT_GE(p.y(), -2);
-    EXPECT_LE(p.y(), -1);
+  {
+    SCOPED_TRACE("RandomSamplesAreSeededInRangeAndIndependentPerAxis");
+    auto a =
+        expand_vary(yaml("robot.max_speed: {uniform: [0.5, 1.5]}\nsamples: 5\nseed: 3\n"), Value{});
+    auto b =
+        expand_vary(yaml("robot.max_speed: {uniform: [0.5, 1.5]}\nsamples: 5\nseed: 3\n"), Value{});
+    auto c =
+        expand_vary(yaml("robot.max_speed: {uniform: [0.5, 1.5]}\nsamples: 5\nseed: 4\n"), Value{});
+    // Adding another random axis does not change the draws of the first.
+    auto d = expand_vary(yaml("robot.max_speed: {uniform: [0.5, 1.5]}\n"
+                              "robot.radius: {choice: [0.2, 0.3]}\nsamples: 5\nseed: 3\n"),
+                         Value{});
+    ASSERT_EQ(a.size(), 5u);
+    ASSERT_EQ(d.size(), 5u);
+    bool differs = false;
+    for (size_t i = 0; i < 5; ++i) {
+      double x = a[i].overrides.map[0].second.as_number();
+      EXPECT_GE(x, 0.5);
+      EXPECT_LE(x, 1.5);
+      EXPECT_EQ(a[i].label, b[i].label);
+      EXPECT_EQ(a[i].overrides.map[0].second.scalar, d[i].overrides.map[0].second.scalar);
+      differs = differs || a[i].label != c[i].label;
+      EXPECT_NE(a[i].label.find("sample=" + std::to_string(i)), std::string::npos);
+    }
+    EXPECT_TRUE(differs) << "another seed must give other draws";
+    EXPECT_EQ(a[0].label, "robot.max_speed=" + a[0].overrides.map[0].second.scalar + ",sample=0");
   }
-  EXPECT_NE(v[0].label.find("crowd.people[0].start=["), std::string::npos) << v[0].label;
-}
-
-TEST(Vary, SuiteAxesReplaceScenarioAxesOfTheSameKey) {
-  auto v = expand_vary(yaml("robot.max_speed: [0.5, 1.0]\nrobot.radius: [0.2, 0.3]\n"),
-                       yaml("robot.max_speed: [2.0]\ntime_limit: [10, 20]\n"));
-  ASSERT_EQ(v.size(), 4u);
-  EXPECT_EQ(v[0].label, "robot.max_speed=2.0,robot.radius=0.2,time_limit=10");
-  EXPECT_EQ(v[3].label, "robot.max_speed=2.0,robot.radius=0.3,time_limit=20");
+  {
+    SCOPED_TRACE("GridTimesSamplesAndOtherDistributions");
+    auto v = expand_vary(
+        yaml("robot.max_speed: [0.5, 1.0]\n"
+             "crowd.attributes.preferred_speed: {normal: [1.2, 0.5], clip: [1.0, 1.3]}\n"
+             "robot.goal_radius: {integer: [1, 3]}\nsamples: 3\n"),
+        Value{});
+    ASSERT_EQ(v.size(), 6u);
+    for (const auto& x : v) {
+      double s = x.overrides.map[1].second.as_number();
+      EXPECT_GE(s, 1.0);
+      EXPECT_LE(s, 1.3);
+      double r = x.overrides.map[2].second.as_number();
+      EXPECT_TRUE(r == 1 || r == 2 || r == 3);
+    }
+    EXPECT_EQ(v[2].overrides.map[0].second.scalar, "0.5");
+    EXPECT_EQ(v[3].overrides.map[0].second.scalar, "1.0");
+  }
+  {
+    SCOPED_TRACE("UniformPointDrawsInsideTheBox");
+    auto v = expand_vary(yaml("crowd.people[0].start: {uniform: [[1, -2], [3, -1]]}\nsamples: 4\n"),
+                         Value{});
+    ASSERT_EQ(v.size(), 4u);
+    for (const auto& x : v) {
+      sim::Vec2 p = x.overrides.map[0].second.as_point();
+      EXPECT_GE(p.x(), 1);
+      EXPECT_LE(p.x(), 3);
+      EXPECT_GE(p.y(), -2);
+      EXPECT_LE(p.y(), -1);
+    }
+    EXPECT_NE(v[0].label.find("crowd.people[0].start=["), std::string::npos) << v[0].label;
+  }
+  {
+    SCOPED_TRACE("SuiteAxesReplaceScenarioAxesOfTheSameKey");
+    auto v = expand_vary(yaml("robot.max_speed: [0.5, 1.0]\nrobot.radius: [0.2, 0.3]\n"),
+                         yaml("robot.max_speed: [2.0]\ntime_limit: [10, 20]\n"));
+    ASSERT_EQ(v.size(), 4u);
+    EXPECT_EQ(v[0].label, "robot.max_speed=2.0,robot.radius=0.2,time_limit=10");
+    EXPECT_EQ(v[3].label, "robot.max_speed=2.0,robot.radius=0.3,time_limit=20");
+  }
 }
 
 TEST(Vary, MalformedBlocksAreRejected) {
-  EXPECT_NE(error_of([] {
-              expand_vary(yaml("robot.max_speed: {uniform: [0.5, 1.5]}\n"), Value{});
-            }).find("vary.yaml:1:18: robot.max_speed: vary: a random axis needs 'samples: N'"),
-            std::string::npos);
-  EXPECT_NE(error_of([] {
-              expand_vary(yaml("robot.max_speed: 0.5\n"), Value{});
-            }).find("vary.yaml:1:18: robot.max_speed: expected a list of values or a distribution"),
-            std::string::npos);
-  EXPECT_NE(error_of([] {
-              expand_vary(yaml("robot.max_speed: []\n"), Value{});
-            }).find("robot.max_speed: expected at least one value"),
-            std::string::npos);
-  EXPECT_NE(error_of([] {
-              expand_vary(yaml("x: {uniform: [2, 1]}\nsamples: 2\n"), Value{});
-            }).find("vary.yaml:1:14: x.uniform: expected [lo, hi] with lo <= hi"),
-            std::string::npos);
-  EXPECT_NE(
-      error_of([] {
-        expand_vary(yaml("crowd.people[x].start: [[1, 2]]\n"), Value{});
-      }).find("vary: bad key path 'crowd.people[x].start': list index must be a whole number"),
-      std::string::npos);
-  EXPECT_NE(error_of([] {
-              expand_vary(yaml("extends: [a.yaml]\n"), Value{});
-            }).find("'extends' cannot be varied"),
-            std::string::npos);
+  {
+    SCOPED_TRACE("MalformedBlocksAreRejected");
+    EXPECT_NE(error_of([] {
+                expand_vary(yaml("robot.max_speed: {uniform: [0.5, 1.5]}\n"), Value{});
+              }).find("vary.yaml:1:18: robot.max_speed: vary: a random axis needs 'samples: N'"),
+              std::string::npos);
+    EXPECT_NE(
+        error_of([] {
+          expand_vary(yaml("robot.max_speed: 0.5\n"), Value{});
+        }).find("vary.yaml:1:18: robot.max_speed: expected a list of values or a distribution"),
+        std::string::npos);
+    EXPECT_NE(error_of([] {
+                expand_vary(yaml("robot.max_speed: []\n"), Value{});
+              }).find("robot.max_speed: expected at least one value"),
+              std::string::npos);
+    EXPECT_NE(error_of([] {
+                expand_vary(yaml("x: {uniform: [2, 1]}\nsamples: 2\n"), Value{});
+              }).find("vary.yaml:1:14: x.uniform: expected [lo, hi] with lo <= hi"),
+              std::string::npos);
+    EXPECT_NE(
+        error_of([] {
+          expand_vary(yaml("crowd.people[x].start: [[1, 2]]\n"), Value{});
+        }).find("vary: bad key path 'crowd.people[x].start': list index must be a whole number"),
+        std::string::npos);
+    EXPECT_NE(error_of([] {
+                expand_vary(yaml("extends: [a.yaml]\n"), Value{});
+              }).find("'extends' cannot be varied"),
+              std::string::npos);
+  }
 }
 
 TEST(Vary, SetPathReachesIntoListsWithoutReplacingThem) {
-  Value doc = yaml(
-      "crowd:\n  people:\n    - {start: [1, 2]}\n    - {start: [3, 4], attributes: {shirt: "
-      "red}}\n");
-  Value speed = yaml("1.7");
-  set_path(doc, "crowd.people[1].attributes.preferred_speed", speed);
-  set_path(doc, "robot.max_speed", yaml("0.8"));  // missing parent maps are created
-  const Value& people = *doc.find("crowd")->find("people");
-  ASSERT_EQ(people.list.size(), 2u);
-  EXPECT_EQ(people.list[0].find("start")->list[0].scalar, "1");
-  const Value& attrs = *people.list[1].find("attributes");
-  EXPECT_EQ(attrs.find("shirt")->scalar, "red");
-  EXPECT_EQ(attrs.find("preferred_speed")->scalar, "1.7");
-  EXPECT_EQ(attrs.find("preferred_speed")->path, "crowd.people[1].attributes.preferred_speed");
-  EXPECT_EQ(doc.find("robot")->find("max_speed")->scalar, "0.8");
+  {
+    SCOPED_TRACE("SetPathReachesIntoListsWithoutReplacingThem");
+    Value doc = yaml(
+        "crowd:\n  people:\n    - {start: [1, 2]}\n    - {start: [3, 4], attributes: {shirt: "
+        "red}}\n");
+    Value speed = yaml("1.7");
+    set_path(doc, "crowd.people[1].attributes.preferred_speed", speed);
+    set_path(doc, "robot.max_speed", yaml("0.8"));  // missing parent maps are created
+    const Value& people = *doc.find("crowd")->find("people");
+    ASSERT_EQ(people.list.size(), 2u);
+    EXPECT_EQ(people.list[0].find("start")->list[0].scalar, "1");
+    const Value& attrs = *people.list[1].find("attributes");
+    EXPECT_EQ(attrs.find("shirt")->scalar, "red");
+    EXPECT_EQ(attrs.find("preferred_speed")->scalar, "1.7");
+    EXPECT_EQ(attrs.find("preferred_speed")->path, "crowd.people[1].attributes.preferred_speed");
+    EXPECT_EQ(doc.find("robot")->find("max_speed")->scalar, "0.8");
 
-  EXPECT_NE(error_of([&] {
-              set_path(doc, "crowd.people[2].start", speed);
-            }).find("vary: 'crowd.people[2].start': 'crowd.people' has 2 items, no index 2"),
-            std::string::npos);
-  EXPECT_NE(error_of([&] {
-              set_path(doc, "crowd.people.start", speed);
-            }).find("'crowd.people' is a list, not a map"),
-            std::string::npos);
+    EXPECT_NE(error_of([&] {
+                set_path(doc, "crowd.people[2].start", speed);
+              }).find("vary: 'crowd.people[2].start': 'crowd.people' has 2 items, no index 2"),
+              std::string::npos);
+    EXPECT_NE(error_of([&] {
+                set_path(doc, "crowd.people.start", speed);
+              }).find("'crowd.people' is a list, not a map"),
+              std::string::npos);
+  }
 }
 
 // A suite with a vary grid over two scenarios on disk: order, labels and materialise().
