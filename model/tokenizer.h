@@ -17,8 +17,10 @@ class Tokenizer {
   virtual ~Tokenizer() = default;
   // Throws InputError for text that is not valid UTF-8.
   virtual std::vector<int> encode(const std::string& text) const = 0;
-  // Invalid ids throw std::out_of_range. Incomplete UTF-8 at the end (ids cut mid-character)
-  // becomes U+FFFD, as Hugging Face does, so the result is always valid UTF-8.
+  // Ids the vocabulary lacks are skipped, as Hugging Face does (a model's embedding table is
+  // often padded past the tokenizer: Phi-2 has 51200 rows for 50295 tokens). Incomplete UTF-8
+  // (ids cut mid-character) becomes U+FFFD, as Hugging Face does, so the result is always
+  // valid UTF-8.
   virtual std::string decode(const std::vector<int>& ids, bool skip_special_tokens) const = 0;
   std::string decode(const std::vector<int>& ids) const { return decode(ids, false); }
   // Token string (as stored in the vocabulary) <-> id; -1 / throws std::out_of_range if absent.

@@ -515,7 +515,8 @@ std::string BpeTokenizer::decode(const std::vector<int>& ids, bool skip_special_
   const auto& to_byte = unicode_to_byte();
   std::string bytes;
   for (int id : ids) {
-    const std::string& token = id_to_token_ref(id);
+    if (id < 0 || static_cast<size_t>(id) >= vocab_.size() || vocab_[id].empty()) continue;
+    const std::string& token = vocab_[id];
     if (skip_special_tokens && special_[id]) continue;
     std::string decoded;
     bool all_mapped = true;

@@ -186,9 +186,7 @@ std::string SentencePieceTokenizer::decode(const std::vector<int>& ids,
     run.clear();
   };
   for (int id : ids) {
-    if (id < 0 || id >= s.piece_size(sp_))
-      throw std::out_of_range("token id " + std::to_string(id) + " is not in the vocabulary of " +
-                              path_ + " (size " + std::to_string(s.piece_size(sp_)) + ")");
+    if (id < 0 || id >= s.piece_size(sp_)) continue;  // not in the vocabulary: skipped
     if (s.is_control(sp_, id)) {  // SentencePiece drops these; show them unless asked not to
       flush();
       if (!skip_special_tokens) out += id_to_token(id);

@@ -44,12 +44,15 @@ int run(const TokenizeArgs& a) {
   auto tok = model::load_tokenizer(a.tokenizer);
   if (a.decode) {
     std::vector<int> ids = parse_ids(a.text);
-    std::string text;
-    try {
-      text = tok->decode(ids, a.skip_special);
-    } catch (const std::out_of_range& e) {
-      throw UsageError(e.what());
+    // decode() skips unknown ids (as Hugging Face does); typed on the command line, one is a typo.
+    for (int id : ids) {
+      try {
+        tok->id_to_token(id);
+      } catch (const std::out_of_range& e) {
+        throw UsageError(e.what());
+      }
     }
+    std::string text = tok->decode(ids, a.skip_special);
     std::printf("%s\n", nlohmann::json(text).dump().c_str());
     return 0;
   }

@@ -228,8 +228,10 @@ TEST_F(TinyBpe, DecodeRoundTripsAnyUtf8) {
   Ids euro = tok_->encode("€");  // 3 bytes, 3 byte tokens
   ASSERT_EQ(euro.size(), 3u);
   EXPECT_EQ(tok_->decode({euro[0], euro[1]}), "\xEF\xBF\xBD");
-  EXPECT_THROW(tok_->decode({99999}), std::out_of_range);
-  EXPECT_THROW(tok_->decode({268}), std::out_of_range);  // a hole between vocab and added ids
+  // Ids outside the vocabulary (past its end, or a hole between vocab and added ids) are
+  // skipped, as Hugging Face does; id_to_token names them.
+  EXPECT_EQ(tok_->decode({259, 99999, 268, -1, 264}), "hello world");
+  EXPECT_THROW(tok_->id_to_token(268), std::out_of_range);
 }
 
 TEST_F(TinyBpe, SpecialIdsAndConfig) {
@@ -373,7 +375,8 @@ TEST_F(TokenizerTest, SentencePieceModelTrainedHere) {
   EXPECT_EQ(t->decode(with_eos), text + "</s>");
   EXPECT_EQ(t->decode(with_eos, true), text);
   EXPECT_TRUE(t->is_special(2));
-  EXPECT_THROW(t->decode({500}), std::out_of_range);
+  EXPECT_EQ(t->decode({500}), "");  // outside the vocabulary: skipped
+  EXPECT_THROW(t->id_to_token(500), std::out_of_range);
 
   std::string junk = write("junk.model", "this is not a protobuf");
   expect_input_error([&] { load_tokenizer(junk); }, {"junk.model", "not a SentencePiece model"});
