@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <filesystem>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
@@ -17,6 +18,16 @@ cv::Mat to_bgr(const sim::Image& image) {
   cv::Mat bgr;
   cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
   return bgr;
+}
+
+sim::Image from_bgr(const cv::Mat& bgr) {
+  cv::Mat rgb;
+  cv::cvtColor(bgr, rgb, cv::COLOR_BGR2RGB);
+  sim::Image image;
+  image.width = rgb.cols;
+  image.height = rgb.rows;
+  image.rgb.assign(rgb.data, rgb.data + rgb.total() * 3);
+  return image;
 }
 
 void write(const std::string& path, const cv::Mat& mat) {
@@ -58,15 +69,50 @@ void write_ids_png(const std::string& path, const std::vector<std::uint16_t>& id
 }
 
 sim::Image read_png(const std::string& path) {
+  if (!std::filesystem::exists(path)) throw InputError({path}, "no such file");
   cv::Mat bgr = cv::imread(path, cv::IMREAD_COLOR);
   if (bgr.empty()) throw InputError({path}, "cannot read image");
-  cv::Mat rgb;
-  cv::cvtColor(bgr, rgb, cv::COLOR_BGR2RGB);
-  sim::Image image;
-  image.width = rgb.cols;
-  image.height = rgb.rows;
-  image.rgb.assign(rgb.data, rgb.data + rgb.total() * 3);
-  return image;
+  return from_bgr(bgr);
+}
+
+std::vector<std::uint16_t> read_png16(const std::string& path, int& width, int& height) {
+  if (!std::filesystem::exists(path)) throw InputError({path}, "no such file");
+  cv::Mat mat = cv::imread(path, cv::IMREAD_UNCHANGED);
+  if (mat.empty()) throw InputError({path}, "cannot read image");
+  if (mat.type() != CV_16UC1) throw InputError({path}, "expected a 16-bit single-channel PNG");
+  width = mat.cols;
+  height = mat.rows;
+  std::vector<std::uint16_t> out(static_cast<size_t>(width) * height);
+  for (int y = 0; y < height; ++y)
+    std::memcpy(&out[static_cast<size_t>(y) * width], mat.ptr<std::uint16_t>(y),
+                static_cast<size_t>(width) * sizeof(std::uint16_t));
+  return out;
+}
+
+namespace {
+
+cv::VideoCapture open_video(const std::string& path) {
+  cv::VideoCapture capture(path, cv::CAP_FFMPEG);
+  if (!capture.isOpened()) throw InputError({path}, "cannot read video");
+  return capture;
+}
+
+}  // namespace
+
+long count_video_frames(const std::string& path) {
+  cv::VideoCapture capture = open_video(path);
+  long n = 0;
+  cv::Mat frame;
+  while (capture.read(frame)) ++n;
+  return n;
+}
+
+sim::Image read_video_frame(const std::string& path, long index) {
+  cv::VideoCapture capture = open_video(path);
+  cv::Mat frame;
+  for (long i = 0; i <= index; ++i)
+    if (!capture.read(frame)) throw InputError({path}, "video has no frame " + std::to_string(index));
+  return from_bgr(frame);
 }
 
 sim::Image side_by_side(const sim::Image& left, const sim::Image& right) {
@@ -104,7 +150,7 @@ void VideoWriter::add(const sim::Image& frame) {
   if (!impl_->writer.isOpened()) {
     impl_->width = frame.width;
     impl_->height = frame.height;
-    impl_->writer.open(path_, cv::VideoWriter::fourcc('m', 'p', '4', 'v'), fps_,
+    impl_->writer.open(path_, cv::CAP_FFMPEG, cv::VideoWriter::fourcc('m', 'p', '4', 'v'), fps_,
                        cv::Size(frame.width, frame.height));
     if (!impl_->writer.isOpened())
       throw InputError({path_}, "cannot open video for writing (OpenCV without FFmpeg?)");

@@ -1,6 +1,7 @@
 #pragma once
 // Writing frames: PNG (colour, 16-bit depth in mm, 16-bit instance ids), side-by-side
 // composites, and MP4 video through OpenCV's VideoWriter.
+#include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
@@ -20,6 +21,13 @@ void write_ids_png(const std::string& path, const std::vector<std::uint16_t>& id
                    int height);
 // Reads a PNG back as RGB (tests, tools); throws InputError when it cannot.
 sim::Image read_png(const std::string& path);
+// Reads a 16-bit single-channel PNG (depth in mm, ids) unchanged: (height x width) values.
+std::vector<std::uint16_t> read_png16(const std::string& path, int& width, int& height);
+
+// Frames of a video file (tests, tools): how many there are, and frame `index` as RGB.
+// Throw InputError when the file cannot be read.
+long count_video_frames(const std::string& path);
+sim::Image read_video_frame(const std::string& path, long index);
 
 // `left` and `right` next to each other, vertically centred on a dark background.
 sim::Image side_by_side(const sim::Image& left, const sim::Image& right);

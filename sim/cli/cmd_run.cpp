@@ -26,6 +26,8 @@ struct RunArgs {
   std::string api_model;
   std::string planner = "straight";
   std::string metrics_profile = eval::kDefaultProfile;
+  bool video = false, frames = false;
+  std::string video_rate = "decision";
 };
 
 int run(const RunArgs& a) {
@@ -39,8 +41,12 @@ int run(const RunArgs& a) {
   options.endpoint = a.endpoint;
   options.api_model = a.api_model;
   options.planner = a.planner;
-  options.render_frame = default_frame_renderer();
+  options.render_frame = default_frame_renderer(a.seed);
+  EpisodeRecorder recorder({a.video ? a.out + "/episode.mp4" : "", a.frames ? a.out + "/frames" : "",
+                            a.video_rate == "physics", a.seed});
+  recorder.attach(options, scenario);
   sim::EpisodeResult result = sim::run_episode(scenario, options);
+  recorder.finish(result, scenario);
   eval::MetricValues metrics =
       eval::compute_metrics(result.log, sim::episode_info(scenario), a.metrics_profile);
 
@@ -82,6 +88,11 @@ CommandRegistrar reg("run", [](CLI::App& app) -> std::function<int()> {
   cmd->add_option("--api-model", args->api_model, "openai-compatible policy: model name to request");
   cmd->add_option("--planner", args->planner, "Planner name")->capture_default_str();
   cmd->add_flag("--profile", args->profile, "Print wall time per pipeline stage");
+  cmd->add_flag("--video", args->video, "Write DIR/episode.mp4: camera and top-down side by side");
+  cmd->add_flag("--frames", args->frames, "Write the decision frames to DIR/frames/*.png");
+  cmd->add_option("--video-rate", args->video_rate, "Video frames at each decision or physics step")
+      ->check(CLI::IsMember({"decision", "physics"}))
+      ->capture_default_str();
   cmd->add_option("--metrics-profile", args->metrics_profile,
                   "Metric definitions: socnav, hunav, socnavbench, crowdnav, sean, francis")
       ->capture_default_str();

@@ -1,8 +1,12 @@
 #include "sim/cli/frame_renderer.h"
 
 #include <cmath>
+#include <cstdio>
+#include <filesystem>
 
 #include "render/ego_renderer.h"
+#include "render/image_io.h"
+#include "render/topdown.h"
 #include "sim/core/rng.h"
 
 namespace socnav::cli {
@@ -18,6 +22,76 @@ sim::FrameRenderer default_frame_renderer(std::uint64_t noise_seed) {
     options.noise_seed = frame_noise_seed(noise_seed, snapshot.t);
     return render::render_ego(snapshot, scenario, options).rgb;
   };
+}
+
+struct EpisodeRecorder::Video {
+  explicit Video(const std::string& path, double fps) : writer(path, fps) {}
+  render::VideoWriter writer;
+};
+
+EpisodeRecorder::EpisodeRecorder(Options options) : options_(std::move(options)) {}
+EpisodeRecorder::~EpisodeRecorder() = default;
+
+long EpisodeRecorder::video_frames() const { return video_ ? video_->writer.frames() : 0; }
+
+void EpisodeRecorder::attach(sim::RunOptions& run_options, const scenarios::Scenario& scenario) {
+  if (!active()) return;
+  namespace fs = std::filesystem;
+  if (!options_.frames_dir.empty()) fs::create_directories(options_.frames_dir);
+  if (!options_.video_path.empty()) {
+    fs::path parent = fs::path(options_.video_path).parent_path();
+    if (!parent.empty()) fs::create_directories(parent);
+    const double fps = options_.physics_rate ? 1.0 / scenario.physics_dt : 1.0 / scenario.decision_period;
+    video_ = std::make_unique<Video>(options_.video_path, fps);
+  }
+  const std::uint64_t seed = options_.noise_seed;
+  run_options.on_decision = [this, &scenario, seed](const sim::Snapshot& snapshot,
+                                                    const agents::Decision& decision,
+                                                    const agents::Trajectory& trajectory,
+                                                    const sim::Image& frame) {
+    DecisionOverlay overlay;
+    overlay.t = snapshot.t;
+    overlay.text = decision.text;
+    for (const auto& p : trajectory.points) overlay.plan.push_back(p.pose);
+    // The policy saw `frame` when it needed one; otherwise draw it now.
+    const sim::Image ego = frame.empty() ? default_frame_renderer(seed)(snapshot, scenario) : frame;
+    if (!options_.frames_dir.empty()) {
+      char name[64];
+      std::snprintf(name, sizeof name, "/decision_%04ld_t%.2f.png", decision_index_, snapshot.t);
+      render::write_png(options_.frames_dir + name, ego);
+    }
+    if (video_ && !options_.physics_rate) add_video_frame(ego, snapshot, scenario, overlay);
+    decisions_.push_back(std::move(overlay));
+    ++decision_index_;
+  };
+}
+
+void EpisodeRecorder::add_video_frame(const sim::Image& ego, const sim::Snapshot& snapshot,
+                                      const scenarios::Scenario& scenario,
+                                      const DecisionOverlay& overlay) {
+  render::TopDownOptions td;
+  td.size = ego.height;
+  sim::Image top = render::render_topdown(snapshot, scenario, {overlay.plan, overlay.text}, td);
+  video_->writer.add(render::side_by_side(ego, top));
+}
+
+void EpisodeRecorder::finish(const sim::EpisodeResult& result, const scenarios::Scenario& scenario) {
+  if (video_ && options_.physics_rate) {
+    // Replay the log: every physics step, with the latest decision made at or before it.
+    size_t next = 0;
+    const DecisionOverlay none;
+    sim::Snapshot snapshot;
+    snapshot.attributes = result.log.attributes;
+    for (const auto& step : result.log.steps) {
+      while (next < decisions_.size() && decisions_[next].t <= step.t + 1e-9) ++next;
+      snapshot.t = step.t;
+      snapshot.robot = step.robot;
+      snapshot.people = step.people;
+      const sim::Image ego = default_frame_renderer(options_.noise_seed)(snapshot, scenario);
+      add_video_frame(ego, snapshot, scenario, next > 0 ? decisions_[next - 1] : none);
+    }
+  }
+  if (video_) video_->writer.close();
 }
 
 }  // namespace socnav::cli
