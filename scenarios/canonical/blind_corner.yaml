@@ -23,7 +23,7 @@ crowd:
   model: sfm
   people:
     - start: [9.0, 11.4]
-      behaviour: {type: waypoints, waypoints: [[9.0, 0.0], [0.8, 0.0]]}
+      behaviour: {type: waypoints, waypoints: [[9.0, 0.0], [3.0, -0.5], [0.6, -0.6]]}
       attributes: {preferred_speed: 1.3, shirt: white, trousers: black}
 time_limit: 45
 physics_dt: 0.05

@@ -42,7 +42,7 @@ crowd:
       behaviour: {type: waypoints, waypoints: [[0.8, 0.7]]}
       attributes: {preferred_speed: 1.2}
     - start: [24.0, 0.0]
-      behaviour: {type: waypoints, waypoints: [[0.8, 0.0]]}
+      behaviour: {type: waypoints, waypoints: [[3.0, 0.3], [0.8, 0.9]]}
       attributes: {preferred_speed: 1.1, bag: true}
 time_limit: 60
 physics_dt: 0.05

@@ -20,7 +20,7 @@ robot:
   goal: [4.5, 2.9]
   goal_radius: 0.2
 crowd:
-  model: sfm
+  model: orca     # standing people in a 2 x 2 m cabin: no wall-repulsion drift
   people:
     - start: [3.4, 3.05]
       heading: -1.5708
