@@ -171,13 +171,14 @@ class SfmModel : public CrowdModel {
       if (interaction_length < 1e-12) return;
       const Vec2 t = interaction / interaction_length;
       // theta: angle from the interaction direction to the direction toward the other.
-      const double theta = sim::wrap_angle(std::atan2(diff_direction.y(), diff_direction.x()) -
-                                           std::atan2(t.y(), t.x()));
+      const double theta = std::atan2(t.x() * diff_direction.y() - t.y() * diff_direction.x(),
+                                      t.dot(diff_direction));
       const double b = p.gamma * interaction_length;
       const double base = -distance / b;
-      const double velocity_amount = -std::exp(base - std::pow(p.n_prime * b * theta, 2));
+      const double nv = p.n_prime * b * theta, na = p.n * b * theta;
+      const double velocity_amount = -std::exp(base - nv * nv);
       const double sign = theta > 0 ? 1.0 : (theta < 0 ? -1.0 : 0.0);
-      const double angle_amount = -sign * std::exp(base - std::pow(p.n * b * theta, 2));
+      const double angle_amount = -sign * std::exp(base - na * na);
       const Vec2 left_normal(-t.y(), t.x());
       total += p.social_force_factor * (velocity_amount * t + angle_amount * left_normal);
     });

@@ -1,0 +1,75 @@
+// socnav bench crowd --model {sfm,orca,simple} --people N --steps S [--repeats R]: crowd-model
+// milliseconds per step on the scenes of agents/crowd/bench_scenes.h, printed as JSON.
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <ctime>
+
+#include <nlohmann/json.hpp>
+
+#include "agents/crowd/bench_scenes.h"
+#include "sim/cli/bench.h"
+
+namespace socnav::cli {
+namespace {
+
+struct Args {
+  std::string model = "orca";
+  int people = 250;
+  int steps = 200;
+  int repeats = 5;
+};
+
+// CPU time of this thread (s): on a machine shared with other builds, closer to the unloaded
+// cost than wall time.
+double thread_cpu_s() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const size_t m = v.size();
+  return m % 2 ? v[m / 2] : 0.5 * (v[m / 2 - 1] + v[m / 2]);
+}
+
+int run(const Args& a) {
+  if (a.steps < 1 || a.repeats < 1) throw UsageError("--steps and --repeats must be at least 1");
+  std::vector<double> runs, cpu_runs;
+  std::string description;
+  for (int r = 0; r < a.repeats; ++r) {
+    auto scene = agents::make_bench_scene(a.model, a.people);  // fresh scene: same work each run
+    description = scene.description;
+    for (int k = 0; k < 20; ++k) scene.step();  // leave the start configuration
+    const double cpu_start = thread_cpu_s();
+    auto start = std::chrono::steady_clock::now();
+    for (int k = 0; k < a.steps; ++k) scene.step();
+    double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    runs.push_back(ms / a.steps);
+    cpu_runs.push_back(1e3 * (thread_cpu_s() - cpu_start) / a.steps);
+  }
+  nlohmann::json out = {{"bench", "crowd"},          {"model", a.model},
+                        {"people", a.people},        {"steps", a.steps},
+                        {"repeats", a.repeats},      {"scene", description},
+                        {"ms_per_step", median(runs)}, {"ms_per_step_runs", runs},
+                        {"cpu_ms_per_step", median(cpu_runs)}, {"cpu_ms_per_step_runs", cpu_runs},
+                        {"threads", 1}};
+  std::printf("%s\n", out.dump(2).c_str());
+  return 0;
+}
+
+BenchRegistrar reg("crowd", [](CLI::App& app) -> std::function<int()> {
+  auto args = std::make_shared<Args>();
+  auto* cmd = app.add_subcommand("crowd", "Crowd-model ms per step (RVO2 Circle for orca)");
+  cmd->add_option("--model", args->model, "Crowd model")
+      ->check(CLI::IsMember({"orca", "sfm", "simple"}))
+      ->capture_default_str();
+  cmd->add_option("--people", args->people, "Number of people")->check(CLI::Range(1, 100000))->capture_default_str();
+  cmd->add_option("--steps", args->steps, "Timed steps per run")->check(CLI::Range(1, 1000000))->capture_default_str();
+  cmd->add_option("--repeats", args->repeats, "Runs; the median is reported")->check(CLI::Range(1, 1000))->capture_default_str();
+  return [args] { return run(*args); };
+});
+
+}  // namespace
+}  // namespace socnav::cli
