@@ -52,7 +52,8 @@ std::unique_ptr<Policy> make_policy(const std::string& name, const scenarios::Po
                                     const scenarios::Scenario& scenario,
                                     const PolicyOptions& options) {
   scenarios::PolicySpec own = spec;
-  if (spec.name != name) own.params = scenarios::Value::empty_map();
+  // A scenario without a policy block has no parameter map at all: start from the defaults.
+  if (spec.name != name || !spec.params.is_map()) own.params = scenarios::Value::empty_map();
   for (const auto& [n, factory] : factories())
     if (n == name) return factory(own, scenario, options);
   std::string known;
