@@ -3,8 +3,8 @@
 //   validate PATH...    files or folders (recursively); scenarios and suites; exit 0 only if all
 //                       are valid, else one error per line and exit 2
 //   show FILE           the fully resolved scenario (extends: and defaults applied) as YAML
+#include <algorithm>
 #include <cstdio>
-#include <iostream>
 #include <memory>
 
 #include "agents/crowd/crowd.h"
