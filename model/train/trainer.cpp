@@ -20,6 +20,7 @@
 #include "model/config.h"
 #include "model/image_preprocess.h"
 #include "model/language_model.h"
+#include "model/layers.h"
 #include "model/safetensors.h"
 #include "model/tokenizer.h"
 #include "model/tokenizer_trainer.h"
@@ -220,6 +221,7 @@ struct Loop {
 struct LoopResult {
   long steps = 0;
   double last_epoch_loss = 0;
+  bool complete = true;
 };
 
 std::vector<long> epoch_order(long n, std::uint64_t seed, const std::string& name, long epoch) {
@@ -306,6 +308,13 @@ LoopResult run_loop(Loop& loop, AdamW& opt, const RunOptions& options, bool rest
   long epoch_steps = 0;
   LoopResult result;
   for (long s = start; s < total; ++s) {
+    if (options.stop_after > 0 && s - start >= options.stop_after) {
+      save_state(loop, opt);
+      result.steps = s;
+      result.complete = false;
+      say(options, loop.name + ": stopped at step " + std::to_string(s) + "/" + std::to_string(total) + " (rerun to resume)");
+      return result;
+    }
     const long epoch = s / per_epoch, in_epoch = s % per_epoch;
     if (in_epoch == 0) epoch_loss = 0, epoch_steps = 0;
     const std::vector<long> order = epoch_order(loop.examples, loop.seed, loop.name, epoch);
@@ -363,6 +372,15 @@ StageResult skipped(const std::string& stage, const fs::path& dir, const RunOpti
     auto j = nlohmann::json::parse(in, nullptr, false);
     if (j.is_object()) r.steps = j.value("steps", 0L), r.final_loss = j.value("final_loss", 0.0);
   }
+  return r;
+}
+
+StageResult interrupted(const std::string& stage, const fs::path& dir, const LoopResult& lr) {
+  StageResult r;
+  r.stage = stage;
+  r.output = dir.string();
+  r.steps = lr.steps;
+  r.complete = false;
   return r;
 }
 
@@ -487,6 +505,10 @@ StageResult train_foundation(const TrainConfig& c, const RunOptions& o) {
     LmConfig text = lm_config(c.model, *tok, f.text_hidden, f.text_layers, f.text_heads, 4 * f.text_hidden);
     torch::manual_seed(sim::derive_seed(c.seed, "foundation/vision/init"));
     auto model = std::make_shared<SiglipModel>(vc.vision, text, f.embed_dim);
+    // The towers' constructors leave embeddings and patch weights at zero: initialise as the VLM
+    // does (N(0, 0.02), norms 1, biases 0), deterministically from the seed.
+    init_module(*model->vision, 0.02, sim::derive_seed(c.seed, "foundation/vision"));
+    init_module(*model->text_tower, 0.02, sim::derive_seed(c.seed, "foundation/text"));
     model->train(true);
     std::vector<EncodedText> captions;
     std::vector<std::string> caption_text;
@@ -536,6 +558,7 @@ StageResult train_foundation(const TrainConfig& c, const RunOptions& o) {
     };
     say(o, "foundation: SigLIP on " + std::to_string(dialogs.size()) + " frames + captions");
     LoopResult lr = run_loop(loop, opt, o, o.restart);
+    if (!lr.complete) return interrupted("foundation", dir, lr);
     save_module(*model->vision, (dir / "vision.safetensors").string());
     result.steps += lr.steps;
     result.final_loss = lr.last_epoch_loss;
@@ -544,6 +567,7 @@ StageResult train_foundation(const TrainConfig& c, const RunOptions& o) {
   {
     torch::manual_seed(sim::derive_seed(c.seed, "foundation/lm/init"));
     auto lm = std::make_shared<LanguageModel>(vc.lm);
+    init_module(*lm, 0.02, sim::derive_seed(c.seed, "foundation/lm"));
     lm->train(true);
     std::vector<EncodedText> texts;
     for (const std::string& line : corpus_lines(dialogs, prefs, c.task_prompt)) {
@@ -578,6 +602,7 @@ StageResult train_foundation(const TrainConfig& c, const RunOptions& o) {
     };
     say(o, "foundation: language model on " + std::to_string(texts.size()) + " texts");
     LoopResult lr = run_loop(loop, opt, o, o.restart);
+    if (!lr.complete) return interrupted("foundation", dir, lr);
     save_module(*lm, (dir / "lm.safetensors").string());
     result.steps += lr.steps;
   }
@@ -669,6 +694,7 @@ StageResult train_sft(const TrainConfig& c, const RunOptions& o) {
   say(o, "sft (" + s.variant + "): " + std::to_string(texts.size()) + " examples, " +
              std::to_string(opt.params.size()) + " trainable tensors");
   LoopResult lr = run_loop(loop, opt, o, o.restart);
+  if (!lr.complete) return interrupted(loop.name, dir, lr);
   vlm->train(false);
   VlmSaveOptions so;
   so.dtype = save_dtype(c);
@@ -775,6 +801,7 @@ StageResult train_dpo(const TrainConfig& c, const RunOptions& o) {
   };
   say(o, "dpo (" + d.loss + ", from " + d.init + "): " + std::to_string(prefs.size()) + " pairs");
   LoopResult lr = run_loop(loop, opt, o, o.restart);
+  if (!lr.complete) return interrupted(loop.name, dir, lr);
   vlm->train(false);
   VlmSaveOptions so;
   so.dtype = save_dtype(c);

@@ -24,6 +24,8 @@ namespace socnav::model::train {
 struct RunOptions {
   bool restart = false;        // ignore saved state and start the stage again
   long max_steps = 0;          // > 0: overrides every stage's max_steps (smoke runs)
+  long stop_after = 0;         // > 0: run at most this many steps now, save the state and stop
+                               // (the stage stays incomplete; the next run resumes it)
   std::function<void(const std::string&)> log;  // progress lines; default: stderr
 };
 
@@ -34,6 +36,7 @@ struct StageResult {
   double seconds = 0;      // wall time of this invocation
   double final_loss = 0;   // mean loss over the last epoch (or the last steps)
   bool skipped = false;    // already complete
+  bool complete = true;    // false when stopped early by stop_after (resume by running again)
 };
 
 StageResult train_tokenizer(const TrainConfig& config, const RunOptions& options = {});

@@ -21,11 +21,16 @@ struct TrainArgs {
   std::string out;
   std::string data;
   long max_steps = 0;
+  long stop_after = 0;
   bool restart = false;
 };
 
 void print(const model::train::StageResult& r) {
   if (r.skipped) return;
+  if (!r.complete) {
+    std::printf("%s: stopped at step %ld (rerun to resume) -> %s\n", r.stage.c_str(), r.steps, r.output.c_str());
+    return;
+  }
   std::printf("%s: %ld steps in %.1f s, final loss %.4f -> %s\n", r.stage.c_str(), r.steps, r.seconds,
               r.final_loss, r.output.c_str());
 }
@@ -47,11 +52,19 @@ int run(const TrainArgs& a) {
   model::train::RunOptions o;
   o.restart = a.restart;
   o.max_steps = a.max_steps;
+  o.stop_after = a.stop_after;
   const std::string& s = a.stage;
-  if (s == "tokenizer" || s == "all") print(model::train::train_tokenizer(c, o));
-  if (s == "foundation" || s == "all") print(model::train::train_foundation(c, o));
-  if (s == "sft" || s == "all") print(model::train::train_sft(c, o));
-  if (s == "dpo" || s == "all") print(model::train::train_dpo(c, o));
+  bool go_on = true;  // `all` stops at a stage that --stop-after left incomplete
+  auto stage = [&](const char* name, auto&& train) {
+    if (!go_on || (s != name && s != "all")) return;
+    model::train::StageResult r = train(c, o);
+    print(r);
+    go_on = r.complete;
+  };
+  stage("tokenizer", model::train::train_tokenizer);
+  stage("foundation", model::train::train_foundation);
+  stage("sft", model::train::train_sft);
+  stage("dpo", model::train::train_dpo);
   if (s != "tokenizer" && s != "foundation" && s != "sft" && s != "dpo" && s != "all" && s != "report")
     throw UsageError("unknown stage '" + s + "' (known: tokenizer, foundation, sft, dpo, all, report)");
   std::printf("report: %s\n", model::train::write_training_report(c).c_str());
@@ -69,6 +82,7 @@ CommandRegistrar reg("train", [](CLI::App& app) -> std::function<int()> {
   cmd->add_option("--out", args->out, "Work folder (default: the config's out)");
   cmd->add_option("--data", args->data, "Dataset folder (default: the config's data)");
   cmd->add_option("--max-steps", args->max_steps, "Stop every stage after N steps (smoke runs)");
+  cmd->add_option("--stop-after", args->stop_after, "Run at most N steps of the stage now, then save and stop");
   cmd->add_flag("--restart", args->restart, "Ignore saved state and train the stage(s) again");
   return [args] { return run(*args); };
 });

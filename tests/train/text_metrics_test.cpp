@@ -40,12 +40,13 @@ TEST(TextMetrics, BertScoreGreedyMatchingIdfAndBaseline) {
   Embeddings ref = {{1, 0, 0}, {0, h, h}, {0, 0, 1}};
   auto s = bertscore(cand, {1, 1}, ref, {1, 1, 1});
   EXPECT_NEAR(s.precision, (1 + h) / 2, 1e-6);
-  EXPECT_NEAR(s.recall, (1 + h + h) / 3, 1e-6);
+  EXPECT_NEAR(s.recall, (1 + h + 0) / 3, 1e-6);  // e2 matches nothing in the candidate
   EXPECT_NEAR(s.f, 2 * s.precision * s.recall / (s.precision + s.recall), 1e-12);
-  // A zero weight drops a token (special tokens); idf weights the rest.
+  // A zero weight drops a token from the average (special tokens) but, as in bert_score, it can
+  // still be the best match of a token on the other side; idf weights the rest.
   auto w = bertscore(cand, {2, 0}, ref, {1, 1, 0});
   EXPECT_NEAR(w.precision, 1.0, 1e-6);
-  EXPECT_NEAR(w.recall, (1 + 0) / 2.0, 1e-6);
+  EXPECT_NEAR(w.recall, (1 + h) / 2.0, 1e-6);
   auto idf = idf_weights({{1, 2, 2}, {2, 3}});
   EXPECT_NEAR(idf.at(2), std::log(3.0 / 3.0), 1e-12);
   EXPECT_NEAR(idf.at(1), std::log(3.0 / 2.0), 1e-12);

@@ -12,31 +12,31 @@ model:
   image_size: 96           # frames are rendered at 384 px and resized bicubically, as SigLIP's processor does
   patch_size: 16           # 6 x 6 = 36 image tokens
   vision: {hidden: 96, layers: 4, heads: 4, intermediate: 384}
-  lm: {hidden: 128, layers: 3, heads: 4, intermediate: 512}
+  lm: {hidden: 128, layers: 2, heads: 4, intermediate: 512}
   max_positions: 512
   projector: mlp2x_gelu
   vision_feature_layer: -2
 tokenizer: {vocab_size: 768, min_frequency: 2}
 foundation:
   vision: {epochs: 4, lr: 1.0e-3, warmup: 0.05, weight_decay: 0.01, batch: 32}
-  lm: {epochs: 3, lr: 2.0e-3, warmup: 0.05, weight_decay: 0.01, batch: 8}
+  lm: {epochs: 2, lr: 2.0e-3, warmup: 0.05, weight_decay: 0.01, batch: 16}
   embed_dim: 96
   text_hidden: 96
   text_layers: 1
   text_heads: 4
 sft:
   variant: projector
-  epochs: 5                # DEVIATION: paper 20 (compute: 2 shared cores)
-  lr: 1.0e-3               # DEVIATION: paper 5e-5 (far too low for a freshly initialised projector in 5 epochs)
+  epochs: 3                # DEVIATION: paper 20 (compute: 2 cores shared with other builds)
+  lr: 1.0e-3               # DEVIATION: paper 5e-5 (far too low for a freshly initialised projector in 3 epochs)
   warmup: 0.03             # paper
-  batch: 8
+  batch: 16
   single_turn: action      # DEVIATION: also the action question alone (what the policy asks)
   lora: {r: 64, alpha: 16, dropout: 0.05}
 dpo:
   init: sft-projector
   loss: paper              # reference-free, summed log-probs, as the paper writes it
   beta: 0.1                # paper
-  epochs: 2                # DEVIATION: paper 5
+  epochs: 1                # DEVIATION: paper 5
   lr: 5.0e-4               # DEVIATION: paper 5e-5
   warmup: 0.03
   batch: 8

@@ -1,0 +1,237 @@
+// A seconds-long smoke training on a tiny exported dataset: every stage runs and writes its
+// files, the saved model loads and answers, a resumed run equals an uninterrupted one, bad
+// configs are InputErrors, and `socnav eval-model` scores the result.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "model/esocialnav.h"
+#include "model/train/examples.h"
+#include "model/train/png_image.h"
+#include "model/train/train_config.h"
+#include "model/train/trainer.h"
+#include "sim/core/input_error.h"
+#include "sim/dataset/exporter.h"
+
+namespace socnav::model::train {
+namespace {
+
+namespace fs = std::filesystem;
+
+const std::string kFrontal = std::string(SOCNAV_SOURCE_DIR) + "/scenarios/canonical/frontal_approach.yaml";
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// Frames with a coloured block per person (the exporter writes whatever it is given).
+sim::dataset::DatasetFrame blocks(const sim::Snapshot& snap, const scenarios::Scenario&) {
+  sim::dataset::DatasetFrame f;
+  f.rgb.width = f.rgb.height = 32;
+  f.rgb.rgb.assign(32 * 32 * 3, 90);
+  for (size_t i = 0; i < snap.people.size(); ++i) {
+    sim::Vec2 rel = snap.people[i].position - snap.robot.pose.position();
+    int x = std::clamp(static_cast<int>(16 - 16 * std::atan2(rel.y(), rel.x())), 0, 31);
+    int size = std::clamp(static_cast<int>(24 / std::max(1.0, rel.norm())), 1, 12);
+    for (int y = 16 - size; y < 16 + size; ++y)
+      for (int dx = 0; dx < size && x + dx < 32; ++dx) f.rgb.rgb[(y * 32 + x + dx) * 3] = snap.attributes[i].shirt.r;
+  }
+  return f;
+}
+
+const fs::path& dataset_dir() {
+  static const fs::path dir = [] {
+    fs::path d = fs::path(::testing::TempDir()) / "socnav_smoke_data";
+    fs::remove_all(d);
+    scenarios::Suite suite;
+    suite.name = "smoke";
+    for (int s = 0; s < 3; ++s) {
+      scenarios::EpisodeSpec e;
+      e.scenario_file = kFrontal;
+      e.scenario_name = "frontal_approach";
+      e.seed = static_cast<std::uint64_t>(s);
+      suite.episodes.push_back(e);
+    }
+    sim::dataset::ExportOptions o;
+    o.out_dir = d.string();
+    o.samples = 16;
+    o.split = 0.75;
+    o.stride = 2;
+    o.max_per_episode = 4;
+    o.teacher = "goal-straight";
+    sim::dataset::export_dataset(suite, o, blocks);
+    return d;
+  }();
+  return dir;
+}
+
+TrainConfig smoke_config(const std::string& out) {
+  TrainConfig c = load_train_config(std::string(SOCNAV_SOURCE_DIR) + "/model/train/configs/smoke.yaml");
+  c.data = dataset_dir().string();
+  c.out = out;
+  return c;
+}
+
+RunOptions quiet() {
+  RunOptions o;
+  o.log = [](const std::string&) {};
+  return o;
+}
+
+long csv_rows(const fs::path& p) {
+  std::istringstream in(slurp(p));
+  std::string line;
+  long n = -1;  // header
+  while (std::getline(in, line)) ++n;
+  return n;
+}
+
+TEST(SmokeTraining, EveryStageRunsAndTheModelAnswers) {
+  const fs::path out = fs::path(::testing::TempDir()) / "socnav_smoke_train";
+  fs::remove_all(out);
+  TrainConfig c = smoke_config(out.string());
+  train_tokenizer(c, quiet());
+  EXPECT_TRUE(fs::exists(out / "tokenizer" / "tokenizer.json"));
+  StageResult f = train_foundation(c, quiet());
+  EXPECT_EQ(f.steps, 6);  // 3 SigLIP + 3 LM steps (max_steps in smoke.yaml)
+  EXPECT_TRUE(fs::exists(out / "foundation" / "vision.safetensors"));
+  EXPECT_TRUE(fs::exists(out / "foundation" / "lm.safetensors"));
+  StageResult s = train_sft(c, quiet());
+  EXPECT_EQ(s.steps, 3);
+  EXPECT_EQ(csv_rows(out / "sft-projector" / "loss.csv"), 3);
+  EXPECT_TRUE(std::isfinite(s.final_loss));
+  // A finished stage is not retrained.
+  EXPECT_TRUE(train_sft(c, quiet()).skipped);
+  for (const char* loss : {"paper", "standard"}) {
+    c.dpo.loss = loss;
+    StageResult d = train_dpo(c, quiet());
+    EXPECT_EQ(d.steps, 3) << loss;
+    const std::string csv = slurp(out / dpo_dir_name(c.dpo) / "loss.csv");
+    EXPECT_EQ(csv.substr(0, csv.find('\n')), "step,epoch,loss,lr,elapsed_s,reward_accuracy,margin");
+  }
+  c.sft.variant = "projector+lora+vision";
+  EXPECT_EQ(train_sft(c, quiet()).steps, 3);
+  const std::string report = write_training_report(c);
+  const std::string md = slurp(report);
+  EXPECT_NE(md.find("sft-projector+lora+vision"), std::string::npos);
+  EXPECT_TRUE(fs::exists(out / "loss-dpo-paper.svg"));
+
+  // The saved checkpoint loads through the inference API and answers.
+  auto model = EsocialnavModel::load((out / "dpo-paper").string(), {1});
+  GenerationOptions go;
+  go.max_new_tokens = 8;
+  auto tests = read_conversations((dataset_dir() / "test.json").string());
+  ASSERT_FALSE(tests.empty());
+  sim::Image frame = read_png((dataset_dir() / tests[0].image).string());
+  AskTimings t;
+  model->ask(frame, {"What should the robot do?"}, go, &t);
+  EXPECT_GT(t.generated_tokens, 0);
+
+  // socnav eval-model scores it (exit 0, AA and the majority baseline in results.json).
+  const fs::path eval_out = out / "eval";
+  const std::string cmd = std::string(SOCNAV_BINARY_DIR) + "/socnav eval-model --model " + (out / "dpo-paper").string() +
+                          " --data " + dataset_dir().string() + " --out " + eval_out.string() +
+                          " --max-new-tokens 8 --threads 1 > /dev/null 2>&1";
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+  auto results = nlohmann::json::parse(slurp(eval_out / "results.json"));
+  EXPECT_EQ(results["aa_total"].get<long>(), static_cast<long>(tests.size()));
+  EXPECT_TRUE(results["majority_aa"].is_number());
+  EXPECT_TRUE(results["metrics"]["all"]["rouge_l_f"].is_number());
+  EXPECT_TRUE(results["metrics"]["all"]["bertscore_f1"].is_null());  // no encoder given
+  // Bad input to eval-model: exit 2.
+  const std::string bad = std::string(SOCNAV_BINARY_DIR) + "/socnav eval-model --data /nonexistent/socnav > /dev/null 2>&1";
+  EXPECT_EQ(WEXITSTATUS(std::system(bad.c_str())), 2);
+  fs::remove_all(out);
+}
+
+TEST(SmokeTraining, ResumedRunEqualsUninterrupted) {
+  const fs::path a = fs::path(::testing::TempDir()) / "socnav_resume_a";
+  const fs::path b = fs::path(::testing::TempDir()) / "socnav_resume_b";
+  for (const auto& d : {a, b}) fs::remove_all(d);
+  for (const auto& d : {a, b}) {
+    TrainConfig c = smoke_config(d.string());
+    train_tokenizer(c, quiet());
+    train_foundation(c, quiet());
+  }
+  TrainConfig ca = smoke_config(a.string()), cb = smoke_config(b.string());
+  ca.sft.optim.max_steps = cb.sft.optim.max_steps = 4;
+  ca.checkpoint_every = cb.checkpoint_every = 1;
+  train_sft(ca, quiet());
+  // b: stop after 2 steps (as if killed), then run again to 4.
+  RunOptions two = quiet();
+  two.stop_after = 2;
+  StageResult first = train_sft(cb, two);
+  EXPECT_FALSE(first.complete);
+  EXPECT_FALSE(fs::exists(b / "sft-projector" / "done.json"));
+  StageResult r = train_sft(cb, quiet());
+  EXPECT_EQ(r.steps, 4);
+  EXPECT_EQ(csv_rows(b / "sft-projector" / "loss.csv"), 4);
+  EXPECT_EQ(slurp(a / "sft-projector" / "model.safetensors"), slurp(b / "sft-projector" / "model.safetensors"));
+  for (const auto& d : {a, b}) fs::remove_all(d);
+}
+
+TEST(TrainConfigFile, BadConfigsNameTheKey) {
+  auto expect_error = [](const std::string& yaml, const std::string& what) {
+    try {
+      parse_train_config(yaml, "t.yaml");
+      FAIL() << "no error for " << yaml;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
+    }
+  };
+  const std::string head = "format: socnav/train@1\ndata: d\nout: o\n";
+  EXPECT_NO_THROW(parse_train_config(head, "t.yaml"));
+  expect_error("data: d\nout: o\n", "format");
+  expect_error(head + "sft: {lr: fast}\n", "t.yaml:4:");
+  expect_error(head + "sft: {variant: everything}\n", "sft.variant");
+  expect_error(head + "dpo: {loss: ipo}\n", "dpo.loss");
+  expect_error(head + "model: {image_size: 100, patch_size: 16}\n", "multiple of patch_size");
+  expect_error(head + "foundation: {vision: {epoch: 3}}\n", "foundation.vision.epoch");
+  expect_error(head + "lerning_rate: 1\n", "unknown key");
+  expect_error(head + "seed: -1\n", "seed");
+  expect_error("format: socnav/train@1\ndata: [d\n", "t.yaml:");
+  TrainConfig paper = load_train_config(std::string(SOCNAV_SOURCE_DIR) + "/model/train/configs/paper.yaml");
+  EXPECT_EQ(paper.sft.optim.epochs, 20);
+  EXPECT_DOUBLE_EQ(paper.sft.optim.lr, 5e-5);
+  EXPECT_DOUBLE_EQ(paper.sft.optim.warmup_ratio, 0.03);
+  EXPECT_EQ(paper.dpo.optim.epochs, 5);
+  EXPECT_DOUBLE_EQ(paper.dpo.beta, 0.1);
+}
+
+TEST(TrainData, BrokenDatasetFilesAreInputErrors) {
+  const fs::path dir = fs::path(::testing::TempDir()) / "socnav_broken_data";
+  fs::create_directories(dir);
+  auto expect_error = [&](const std::string& text, const std::string& what, bool dpo = false) {
+    std::ofstream(dir / "f.json") << text;
+    try {
+      if (dpo) read_preferences((dir / "f.json").string());
+      else read_conversations((dir / "f.json").string());
+      FAIL() << "no error for " << text;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
+    }
+  };
+  expect_error("[{\"id\": \"a\", \"image\": \"x.png\", \"conversations\": [", "f.json:1:");
+  expect_error("{}", "expected a JSON array");
+  expect_error("[{\"image\": \"x.png\", \"conversations\": []}]", "'id'");
+  expect_error("[{\"id\": \"a\", \"image\": \"x.png\", \"conversations\": [{\"from\": \"human\", \"value\": \"q\"}]}]",
+               "even-length");
+  expect_error("[{\"id\": \"a\", \"image\": \"x.png\", \"conversations\": [{\"from\": \"gpt\", \"value\": \"q\"}, "
+               "{\"from\": \"human\", \"value\": \"a\"}]}]",
+               "turn 1");
+  expect_error("[{\"id\": \"a\", \"image\": \"x.png\", \"turns\": [{\"human\": \"q\", \"chosen\": \"c\"}]}]", "'rejected'", true);
+  expect_error("[{\"id\": \"a\", \"image\": \"x.png\", \"turns\": []}]", "turns", true);
+  EXPECT_THROW(read_conversations((dir / "missing.json").string()), InputError);
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace socnav::model::train
