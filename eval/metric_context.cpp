@@ -80,19 +80,25 @@ double MetricContext::person_radius(size_t k) const {
   return k < log.attributes.size() ? log.attributes[k].radius : sim::PersonAttributes{}.radius;
 }
 
+bool MetricContext::line_of_sight(const sim::Vec2& a, const sim::Vec2& b) const {
+  sim::Segment ray{a, b};
+  for (const auto& s : colliders)
+    if (sim::segments_intersect(ray, s)) return false;
+  return true;
+}
+
+double MetricContext::distance_to_walls(const sim::Vec2& p) const {
+  double best = kInf;
+  for (const auto& s : colliders) best = std::min(best, sim::distance_to_segment(p, s));
+  return best;
+}
+
 double MetricContext::centre_distance(size_t step, size_t k) const {
   return (robot[step + 1].p - log.steps[step].people[k].position).norm();
 }
 
 double MetricContext::surface_distance(size_t step, size_t k) const {
   return centre_distance(step, k) - info.robot_radius - person_radius(k);
-}
-
-void MetricContext::for_people(size_t step,
-                               const std::function<void(size_t, const sim::PersonState&)>& f) const {
-  const auto& people = log.steps[step].people;
-  for (size_t k = 0; k < people.size(); ++k)
-    if (people[k].active) f(k, people[k]);
 }
 
 double MetricContext::goal_radius() const {

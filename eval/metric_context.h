@@ -5,8 +5,10 @@
 //
 // Indexing: the log has T steps; robot sample 0 is the start pose at t = 0 and sample i (1..T)
 // is the state at the end of log step i-1. Per-step arrays have T entries (log step order).
-#include <functional>
 #include <limits>
+#include <map>
+#include <memory>
+#include <string>
 #include <vector>
 
 #include "eval/metrics.h"
@@ -53,11 +55,27 @@ class MetricContext {
   std::vector<sim::Segment> colliders;                       // the map's collider edges
 
   double person_radius(size_t k) const;
+  // The map queries of sim/core/map.h on the cached collider list (no map: clear, +inf).
+  bool line_of_sight(const sim::Vec2& a, const sim::Vec2& b) const;
+  double distance_to_walls(const sim::Vec2& p) const;
   // Centre and surface distance from robot sample `i + 1` to person k at log step i.
   double centre_distance(size_t step, size_t k) const;
   double surface_distance(size_t step, size_t k) const;
   // Calls f(k, person) for every active person of log step i.
-  void for_people(size_t step, const std::function<void(size_t, const sim::PersonState&)>& f) const;
+  template <class F>
+  void for_people(size_t step, F&& f) const {
+    const auto& people = log.steps[step].people;
+    for (size_t k = 0; k < people.size(); ++k)
+      if (people[k].active) f(k, people[k]);
+  }
+  // A per-episode quantity several metrics share (force sums, cost series, ...), computed on
+  // first use under `key` and kept for the context's lifetime.
+  template <class T, class F>
+  const T& memo(const std::string& key, F&& compute) const {
+    auto it = memo_.find(key);
+    if (it == memo_.end()) it = memo_.emplace(key, std::make_shared<T>(compute())).first;
+    return *static_cast<const T*>(it->second.get());
+  }
 
   double goal_radius() const;   // m, the profile's (resolved)
   double reach_time() const { return reach_time_; }  // s, first arrival; NaN if never
@@ -79,6 +97,7 @@ class MetricContext {
   mutable bool reference_done_ = false;
   mutable double reference_length_ = kNaN;
   mutable std::vector<sim::Vec2> reference_path_;
+  mutable std::map<std::string, std::shared_ptr<void>> memo_;
 };
 
 // Small helpers for NaN-aware statistics of a series: empty -> NaN.

@@ -39,6 +39,7 @@ double near_ratio(C c, F pred) {
 
 // Per-step force terms, summed over the episode with weight w per step (dt, or 1 for HuNavSim).
 ForceSums force_sums(C c, double w) {
+  return c.memo<ForceSums>("force_sums:" + std::to_string(w), [&] {
   ForceSums s;
   for (size_t i = 0; i < c.steps(); ++i) {
     SfmAgent robot = robot_agent(c, i);
@@ -58,6 +59,7 @@ ForceSums force_sums(C c, double w) {
     s.work += w * (on_robot.norm() + obstacle + by_robot);
   }
   return s;
+  });
 }
 
 void add_impact_metrics(CatalogueBuilder& b) {
@@ -117,7 +119,7 @@ void add_impact_metrics(CatalogueBuilder& b) {
               if (std::abs(sim::wrap_angle(std::atan2(d.y(), d.x()) - p.heading)) >
                   c.params.gaze_half_angle)
                 return;
-              if (!c.info.map || sim::line_of_sight(p.position, c.robot[i + 1].p, *c.info.map))
+              if (c.line_of_sight(p.position, c.robot[i + 1].p))
                 looked = true;
             });
             if (looked) t += c.dt;

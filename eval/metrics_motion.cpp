@@ -24,12 +24,17 @@ std::vector<sim::Vec2> differentiate(const std::vector<sim::Vec2>& vs, double dt
 }
 
 // |v(t)| (T values), |a(t)| (T-1), |j(t)| (T-2).
-std::vector<double> speeds(C c) { return norms(c.displacement_velocity); }
-std::vector<double> accelerations(C c) {
-  return norms(differentiate(c.displacement_velocity, c.dt));
+const std::vector<double>& speeds(C c) {
+  return c.memo<std::vector<double>>("speeds", [&] { return norms(c.displacement_velocity); });
 }
-std::vector<double> jerks(C c) {
-  return norms(differentiate(differentiate(c.displacement_velocity, c.dt), c.dt));
+const std::vector<double>& accelerations(C c) {
+  return c.memo<std::vector<double>>(
+      "accelerations", [&] { return norms(differentiate(c.displacement_velocity, c.dt)); });
+}
+const std::vector<double>& jerks(C c) {
+  return c.memo<std::vector<double>>("jerks", [&] {
+    return norms(differentiate(differentiate(c.displacement_velocity, c.dt), c.dt));
+  });
 }
 
 double bearing(const sim::Vec2& d) { return std::atan2(d.y(), d.x()); }

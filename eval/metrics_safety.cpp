@@ -40,14 +40,16 @@ Costs approach_costs(C c, size_t i, size_t k) {
   return out;
 }
 
-std::vector<double> step_max_cost(C c, bool panic) {
-  return over_people_steps(c, [&](size_t i) {
-    double m = 0;
-    c.for_people(i, [&](size_t k, const sim::PersonState&) {
-      Costs x = approach_costs(c, i, k);
-      m = std::max(m, panic ? x.panic : x.fear);
+const std::vector<double>& step_max_cost(C c, bool panic) {
+  return c.memo<std::vector<double>>(panic ? "panic" : "fear", [&] {
+    return over_people_steps(c, [&](size_t i) {
+      double m = 0;
+      c.for_people(i, [&](size_t k, const sim::PersonState&) {
+        Costs x = approach_costs(c, i, k);
+        m = std::max(m, panic ? x.panic : x.fear);
+      });
+      return m;
     });
-    return m;
   });
 }
 
@@ -57,7 +59,7 @@ bool sees_robot(C c, size_t i, size_t k, double half) {
   sim::Vec2 to_robot = c.robot[i + 1].p - person.position;
   if (to_robot.norm() < 1e-9) return true;
   if (std::abs(sim::wrap_angle(bearing(to_robot) - person.heading)) > half) return false;
-  return !c.info.map || sim::line_of_sight(person.position, c.robot[i + 1].p, *c.info.map);
+  return c.line_of_sight(person.position, c.robot[i + 1].p);
 }
 
 // SocNavBench's asymmetric Gaussian of person k evaluated at the robot: front sigma
@@ -76,25 +78,29 @@ double asymmetric_gaussian(C c, size_t i, size_t k) {
   return std::exp(-(a * d.x() * d.x() + 2 * b * d.x() * d.y() + cc * d.y() * d.y()));
 }
 
-std::vector<double> step_max_gaussian(C c) {
-  return over_people_steps(c, [&](size_t i) {
-    double m = 0;
-    c.for_people(i, [&](size_t k, const sim::PersonState&) {
-      m = std::max(m, asymmetric_gaussian(c, i, k));
+const std::vector<double>& step_max_gaussian(C c) {
+  return c.memo<std::vector<double>>("asymmetric_gaussian", [&] {
+    return over_people_steps(c, [&](size_t i) {
+      double m = 0;
+      c.for_people(i, [&](size_t k, const sim::PersonState&) {
+        m = std::max(m, asymmetric_gaussian(c, i, k));
+      });
+      return m;
     });
-    return m;
   });
 }
 
-std::vector<double> wall_clearances(C c) {
-  std::vector<double> out;
-  if (!c.info.map) return out;
-  for (size_t i = 1; i < c.robot.size(); ++i) {
-    double d = sim::distance_to_map(c.robot[i].p, *c.info.map);
-    if (!std::isfinite(d)) return {};
-    out.push_back(d - c.info.robot_radius);
-  }
-  return out;
+const std::vector<double>& wall_clearances(C c) {
+  return c.memo<std::vector<double>>("wall_clearances", [&] {
+    std::vector<double> out;
+    if (!c.info.map) return out;
+    for (size_t i = 1; i < c.robot.size(); ++i) {
+      double d = c.distance_to_walls(c.robot[i].p);
+      if (!std::isfinite(d)) return std::vector<double>{};
+      out.push_back(d - c.info.robot_radius);
+    }
+    return out;
+  });
 }
 
 }  // namespace

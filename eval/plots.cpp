@@ -280,9 +280,13 @@ std::string heatmap_png(const std::string& title, const std::vector<std::string>
         c.rect(x, y, cell_w - 1, cell_h - 1);
         continue;
       }
-      // Sequential map from dark blue (vmin) to yellow (vmax), viridis-like endpoints.
+      // Sequential map: viridis' ends and middle (purple -> teal -> yellow), linear between.
       double f = std::clamp((v - vmin) / (vmax - vmin), 0.0, 1.0);
-      Rgb col{0.267 + f * (0.993 - 0.267), 0.005 + f * (0.906 - 0.005), 0.329 + f * (0.144 - 0.329)};
+      const Rgb lo{0.267, 0.005, 0.329}, mid{0.128, 0.567, 0.551}, hi{0.993, 0.906, 0.144};
+      const Rgb& a = f < 0.5 ? lo : mid;
+      const Rgb& z = f < 0.5 ? mid : hi;
+      double g = f < 0.5 ? 2 * f : 2 * f - 1;
+      Rgb col{a.r + g * (z.r - a.r), a.g + g * (z.g - a.g), a.b + g * (z.b - a.b)};
       c.colour(col);
       c.rect(x, y, cell_w - 1, cell_h - 1);
       c.colour(f > 0.55 ? Rgb{0, 0, 0} : Rgb{1, 1, 1});
@@ -318,7 +322,7 @@ std::string trajectory_png(const TopDown& p) {
   x1 += 0.05 * span;
   y0 -= 0.05 * span;
   y1 += 0.05 * span;
-  const double plot_w = 440, legend_w = 150;
+  const double plot_w = 440, legend_w = 210;
   double scale = plot_w / std::max(x1 - x0, 1e-6);
   double plot_h = std::clamp((y1 - y0) * scale, 120.0, 440.0);
   scale = std::min(scale, plot_h / std::max(y1 - y0, 1e-6));

@@ -188,8 +188,8 @@ std::string section_heatmaps(const ResultSet& r) {
       }
       std::vector<std::string> rows;
       for (const auto& v : labels) rows.push_back(v.empty() ? "(base)" : v);
-      out += img(heatmap_png(sc + ": " + m + " rate over variations", rows, policies, grid, 0, 1),
-                 sc + " " + m);
+      const std::string title = sc + ": " + m + " rate over variations";
+      out += img(heatmap_png(title, rows, policies, grid, 0, 1), title);
     }
   }
   if (out.empty()) return "";

@@ -27,6 +27,12 @@ double ms_since(Clock::time_point t) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t).count();
 }
 
+double mean(const std::vector<double>& v) {
+  double s = 0;
+  for (double x : v) s += x;
+  return v.empty() ? 0 : s / static_cast<double>(v.size());
+}
+
 double median(std::vector<double> v) {
   if (v.empty()) return 0;
   std::sort(v.begin(), v.end());
@@ -349,6 +355,7 @@ SweepSummary run_sweep(const scenarios::Suite& suite, const SweepOptions& o) {
       if (o.on_progress) o.on_progress(done, static_cast<long>(pending.size()));
     }
   };
+  if (o.on_start) o.on_start(static_cast<long>(pending.size()));
   int threads = static_cast<int>(std::min<size_t>(static_cast<size_t>(o.jobs), std::max<size_t>(1, pending.size())));
   std::vector<std::thread> pool;
   for (int t = 1; t < threads; ++t) pool.emplace_back(worker);
@@ -360,6 +367,8 @@ SweepSummary run_sweep(const scenarios::Suite& suite, const SweepOptions& o) {
   summary.setup_ms_median = median(setup_ms);
   summary.storage_ms_median = median(storage_ms);
   summary.metrics_ms_median = median(metrics_ms);
+  summary.setup_ms_mean = mean(setup_ms);
+  summary.storage_ms_mean = mean(storage_ms);
   summary.wall_s = ms_since(start) / 1000.0;
   return summary;
 }

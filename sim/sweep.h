@@ -28,7 +28,9 @@ struct SweepOptions {
   double trajectory_dt = 0.2;    // s between stored trajectory samples
   // Camera frames for policies that need them, made per episode from its seed (may be empty).
   std::function<FrameRenderer(std::uint64_t seed)> make_renderer;
-  // Called after each committed episode (from worker threads, serialised).
+  // Called once with the number of episodes about to run, then after each committed episode
+  // (from worker threads, serialised).
+  std::function<void(long total)> on_start;
   std::function<void(long done, long total)> on_progress;
 };
 
@@ -42,6 +44,7 @@ struct SweepSummary {
   // Per-episode sweep overhead (ms): setup (scenario lookup, hash, options) + storage (one
   // transaction), medians over the episodes that ran. Diagnostic only.
   double setup_ms_median = 0, storage_ms_median = 0, metrics_ms_median = 0;
+  double setup_ms_mean = 0, storage_ms_mean = 0;
   double episode_ms_total = 0, metrics_ms_total = 0;  // summed over the episodes that ran
   std::string db_path, csv_path;
 };

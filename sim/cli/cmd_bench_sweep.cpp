@@ -40,7 +40,7 @@ int run(const BenchSweepArgs& a) {
       << "]\nseeds: " << a.seeds << "\npolicies: [goal-straight]\n";
   }
   scenarios::Suite suite = scenarios::load_suite(suite_file.string());
-  std::vector<double> setup, storage, overhead, unaccounted, episode, metrics;
+  std::vector<double> setup, storage, overhead, overhead_mean, unaccounted, episode, metrics;
   for (int r = 0; r < a.repeats; ++r) {
     sim::SweepOptions o;
     o.jobs = a.jobs;
@@ -50,6 +50,7 @@ int run(const BenchSweepArgs& a) {
     setup.push_back(s.setup_ms_median);
     storage.push_back(s.storage_ms_median);
     overhead.push_back(s.setup_ms_median + s.storage_ms_median);
+    overhead_mean.push_back(s.setup_ms_mean + s.storage_ms_mean);
     metrics.push_back(s.metrics_ms_median);
     episode.push_back(s.episode_ms_total / s.ran);
     // Everything a sweep spends besides running and scoring episodes, per episode (includes
@@ -64,6 +65,7 @@ int run(const BenchSweepArgs& a) {
                       {"setup_ms_median", median(setup)},
                       {"storage_ms_median", median(storage)},
                       {"overhead_ms_median", median(overhead)},
+                      {"overhead_ms_mean", median(overhead_mean)},
                       {"wall_minus_episodes_ms_per_episode", median(unaccounted)},
                       {"episode_ms_mean", median(episode)},
                       {"metrics_ms_median", median(metrics)},

@@ -1,6 +1,7 @@
 // socnav sweep SUITE.yaml: every episode of a suite on N worker threads, stored in
 // DIR/results.sqlite (one transaction per episode) and DIR/results.csv. See docs/sweeps.md.
 #include <cstdio>
+#include <memory>
 
 #include "eval/metrics.h"
 #include "sim/cli/command.h"
@@ -49,17 +50,13 @@ int run(const SweepArgs& a) {
   o.planner = a.planner;
   o.model_dir = a.model_dir;
   o.make_renderer = [](std::uint64_t seed) { return default_frame_renderer(seed); };
-  auto progress = std::make_shared<Progress>("sweep " + suite.name, 0);
-  long total_known = -1;
-  o.on_progress = [&](long done, long total) {
-    if (total != total_known) {
-      progress = std::make_shared<Progress>("sweep " + suite.name, total);
-      total_known = total;
-    }
-    progress->update(done);
+  std::unique_ptr<Progress> progress;
+  o.on_start = [&](long total) {
+    if (total > 0) progress = std::make_unique<Progress>("sweep " + suite.name, total);
   };
+  o.on_progress = [&](long done, long) { progress->update(done); };
   sim::SweepSummary s = sim::run_sweep(suite, o);
-  if (total_known > 0) progress->finish();
+  if (progress) progress->finish();
   std::printf("sweep %s: %ld episodes in the suite, %ld in shard %d/%d, %ld already stored, "
               "ran %ld (%ld failed) in %.1f s with -j %d\n",
               suite.name.c_str(), s.suite_episodes, s.shard_episodes, shard_index, shard_count,

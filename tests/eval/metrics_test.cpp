@@ -388,6 +388,106 @@ TEST(Metrics, WallClearanceAndSplWithAWall) {
   EXPECT_NEAR(m(v, "min_clearance_to_walls"), 0.7, 1e-9);
 }
 
+TEST(Metrics, TurnsGoalDistancesAndToolVariants) {
+  LogBuilder b(0.5);
+  b.robot(1, 0, 0, 1, 0.4).robot(2, 0, 0, 1, -0.2).robot(2, 1, M_PI / 2, 1, 0);
+  b.info.goal = {2, 2};
+  sim::StaticMap open_ground;
+  b.info.map = &open_ground;
+  MetricValues v = b.metrics();
+  EXPECT_NEAR(m(v, "angular_speed_avg"), 0.2, 1e-12);
+  EXPECT_NEAR(m(v, "angular_speed_max"), 0.4, 1e-12);
+  EXPECT_NEAR(m(v, "min_distance_to_goal"), 1.0, 1e-12);
+  EXPECT_NEAR(m(v, "final_distance_to_goal"), 1.0, 1e-12);
+  EXPECT_NEAR(m(v, "motion_energy"), 3 * 4 * 0.5, 1e-9);  // |u| = 2 m/s for 1.5 s
+  MetricValues s = b.metrics("socnavbench");
+  EXPECT_NEAR(m(s, "goal_traversal_ratio"), 1 / std::sqrt(8.0), 1e-12);
+  EXPECT_NEAR(m(s, "robot_motion_energy"), 12.0, 1e-9);
+  // |angle to the goal ray - heading| at the start and the three samples.
+  double irr = (M_PI / 4 + std::atan2(2, 1) + M_PI / 2 + 0) / 4;
+  EXPECT_NEAR(m(s, "path_irregularity"), irr, 1e-12);
+  EXPECT_NEAR(m(b.metrics("sean"), "path_efficiency"), 3 / std::sqrt(8.0), 1e-12);
+}
+
+TEST(Metrics, SocialForcesWorkAndObstacleForce) {
+  // Both people still: |F| = 2.1 exp(-d / 0.35) each way, d = 1.2 and 3 m.
+  LogBuilder b(0.1);
+  b.robot(0, 0);
+  b.person({1.2, 0}).person({0, 3});
+  b.info.goal = {-5, 0};
+  double f0 = 2.1 * std::exp(-1.2 / 0.35), f1 = 2.1 * std::exp(-3 / 0.35);
+  MetricValues v = b.metrics();
+  EXPECT_NEAR(m(v, "social_force_on_robot"), 0.1 * (f0 + f1), 1e-12);
+  EXPECT_NEAR(m(v, "social_force_on_people"), 0.1 * (f0 + f1), 1e-12);
+  // Their pushes on the robot are perpendicular: |sum| = hypot(f0, f1).
+  EXPECT_NEAR(m(v, "social_work"), 0.1 * (std::hypot(f0, f1) + f0 + f1), 1e-12);
+  // A wall 1 m away: 10 exp(-(1 - 0.3) / 0.2).
+  sim::StaticMap map;
+  map.walls.push_back({{{-5, 1}, {5, 1}}});
+  b.info.map = &map;
+  EXPECT_NEAR(m(b.metrics(), "obstacle_force_on_robot"), 0.1 * 10 * std::exp(-3.5), 1e-12);
+  EXPECT_NEAR(m(b.metrics("hunav"), "obstacle_force_on_robot"), 10 * std::exp(-3.5), 1e-12);
+}
+
+TEST(Metrics, PedestrianSpeedsAndCentreCompliance) {
+  LogBuilder b(0.5);
+  b.robot(0, 0).robot(0, 0);
+  b.person({1.2, 0}, {0, 1}).person({0, 3});
+  b.log.steps[1].people[0].position = {0.4, 0};  // d_c 0.4 < 0.5 at the second step
+  b.info.goal = {-5, 0};
+  MetricValues v = b.metrics();
+  EXPECT_NEAR(m(v, "pedestrian_speed_avg"), 0.5, 1e-12);
+  EXPECT_NEAR(m(v, "closest_pedestrian_speed_avg"), 1.0, 1e-12);
+  EXPECT_NEAR(m(v, "psc_centre"), 0.5, 1e-12);
+  EXPECT_NEAR(m(v, "public_space_share"), 0.0, 1e-12);
+  EXPECT_NEAR(m(v, "intimate_space_intrusions"), 50.0, 1e-12);
+}
+
+TEST(Metrics, SurpriseAndGazeNeedLineOfSight) {
+  // The person faces +x; the robot walks round from behind into view 1 m ahead.
+  LogBuilder b(0.5);
+  b.robot(-1, 0).robot(1, 0, M_PI);
+  b.person({0, 0}, {0, 0}, 0);
+  b.info.goal = {5, 5};
+  MetricValues v = b.metrics();
+  EXPECT_EQ(m(v, "surprise_events"), 1);
+  EXPECT_NEAR(m(v, "time_looked_at"), 0.5, 1e-12);
+  sim::StaticMap map;  // a screen between them
+  map.walls.push_back({{{0.5, -1}, {0.5, 1}}});
+  b.info.map = &map;
+  MetricValues blocked = b.metrics();
+  EXPECT_EQ(m(blocked, "surprise_events"), 0);
+  EXPECT_EQ(m(blocked, "time_looked_at"), 0);
+}
+
+TEST(Metrics, AsymmetricGaussianFrontAndRear) {
+  // Person walking +x at 1 m/s: sigma front 2, side 0.5, rear 2/3.
+  LogBuilder front(0.1), rear(0.1);
+  front.robot(1, 0.5);
+  front.person({0, 0}, {1, 0});
+  rear.robot(-1, 0.5);
+  rear.person({0, 0}, {1, 0});
+  front.info.goal = rear.info.goal = {5, 5};
+  EXPECT_NEAR(m(front.metrics(), "asymmetric_gaussian_max"), std::exp(-(1 / 8.0 + 2 * 0.25)), 1e-12);
+  EXPECT_NEAR(m(rear.metrics(), "asymmetric_gaussian_max"), std::exp(-(1.125 + 2 * 0.25)), 1e-12);
+}
+
+TEST(Metrics, HunavContactsAndSocnavbenchTimeToCollision) {
+  // Robot (moving +x at 0.5 m/s logged, 1 m/s by displacement) touching a still person ahead.
+  LogBuilder b(0.1);
+  b.robot(0, 0, 0, 0.5);
+  b.person({0.5, 0}, {0, 0}, M_PI);
+  b.info.start = {-0.1, 0};
+  b.info.goal = {5, 0};
+  MetricValues h = b.metrics("hunav");
+  EXPECT_EQ(m(h, "robot_on_person_collision"), 1);
+  EXPECT_EQ(m(h, "person_on_robot_collision"), 0);
+  EXPECT_NEAR(m(h, "minimum_distance_to_people"), 0.2, 1e-12);      // d_c - r_r
+  EXPECT_NEAR(m(h, "avg_distance_to_closest_person"), -0.05, 1e-12);  // d_s, not clamped
+  // (d_c - r_r) / closing speed along the joining line = 0.2 / 1.
+  EXPECT_NEAR(m(b.metrics("socnavbench"), "time_to_collision_min"), 0.2, 1e-12);
+}
+
 TEST(Profiles, EveryOutputIsInTheCatalogueAndUnknownNamesListKnownOnes) {
   for (const auto& name : metric_profile_names()) {
     for (const auto& o : metric_profile(name).outputs) EXPECT_NO_THROW(find_metric(o.metric_id));

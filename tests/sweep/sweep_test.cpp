@@ -395,6 +395,16 @@ TEST(Report, RendersEveryPolicyWithEmbeddedPlots) {
   EXPECT_NO_THROW(eval::report_html(r, o));
   o.episodes = {"no|such|episode"};
   EXPECT_THROW(eval::report_html(r, o), std::invalid_argument);
+  // With a vary: axis the report has success / collision heatmaps over the variations.
+  w.write("vary.yaml", "format: socnav/suite@1\nname: vary_test\nscenarios: "
+                       "[short_corridor.yaml]\nseeds: 1\npolicies: [goal-straight, stop]\n"
+                       "vary: {robot.max_speed: [0.6, 1.0]}\n");
+  sim::run_sweep(scenarios::load_suite(w.path("vary.yaml")), options(w.path("vary"), 2));
+  eval::ResultSet rv = sim::read_results(w.path("vary"), true);
+  ASSERT_EQ(rv.episodes.size(), 4u);
+  std::string vhtml = eval::report_html(rv, {});
+  EXPECT_NE(vhtml.find("success rate over variations"), std::string::npos);
+  EXPECT_NE(vhtml.find("collision rate over variations"), std::string::npos);
 }
 
 TEST(Cli, SweepCompareRegressReportAndBadInput) {
