@@ -160,7 +160,8 @@ void ResultsDb::exec(const std::string& sql) {
 
 ResultsDb ResultsDb::create(const std::string& path,
                             const std::map<std::string, std::string>& meta) {
-  if (fs::exists(path)) bad_file(path, "already exists (use --resume to continue it)");
+  if (fs::exists(path))
+    bad_file(path, "already exists (sweep: --resume continues it, or choose another --out)");
   ResultsDb r;
   r.path_ = path;
   r.db_ = open_db(path, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE);
