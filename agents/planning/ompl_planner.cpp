@@ -5,6 +5,9 @@
 #include <cmath>
 #include <mutex>
 #include <optional>
+#include <thread>
+
+#include <time.h>
 
 #include <ompl/base/ProblemDefinition.h>
 #include <ompl/base/SpaceInformation.h>
@@ -201,7 +204,7 @@ class OmplPlanner : public Planner {
   std::optional<Failure> search(const ob::SpaceInformationPtr& si,
                                 const ob::ProblemDefinitionPtr& pdef,
                                 const ob::OptimizationObjectivePtr& objective,
-                                Clock::time_point deadline, std::uint64_t seed,
+                                Clock::time_point deadline, double budget_ms, std::uint64_t seed,
                                 std::vector<sim::Vec2>& points, bool& exact, Plan& out) const;
 
   OmplPlannerConfig config_;
@@ -227,6 +230,12 @@ const RouteField& OmplPlanner::route_for(const PlanRequest& r) {
     route_clearance_ = clearance;
   }
   return *route_;
+}
+
+double thread_cpu_ms() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return ts.tv_sec * 1e3 + ts.tv_nsec * 1e-6;
 }
 
 double since_ms(Clock::time_point start) {
@@ -298,7 +307,7 @@ Plan OmplPlanner::plan(const PlanRequest& r) {
 // reaches the goal region, or returns why it failed.
 std::optional<OmplPlanner::Failure> OmplPlanner::search(
     const ob::SpaceInformationPtr& si, const ob::ProblemDefinitionPtr& pdef,
-    const ob::OptimizationObjectivePtr& objective, Clock::time_point deadline,
+    const ob::OptimizationObjectivePtr& objective, Clock::time_point deadline, double budget_ms,
     std::uint64_t seed, std::vector<sim::Vec2>& points, bool& exact, Plan& out) const {
   const sim::Vec2 goal = pdef->getGoal()->as<SubgoalRegion>()->centre();
   auto seed32 = static_cast<std::uint32_t>(sim::derive_seed(seed, "ompl-planner") & 0xffffffffu);
@@ -319,13 +328,16 @@ std::optional<OmplPlanner::Failure> OmplPlanner::search(
   std::atomic<int> iterations{0};
   std::atomic<bool> timed_out{false};
   const int max_iterations = config_.max_iterations;
+  const double cpu_deadline = thread_cpu_ms() + budget_ms;
+  const bool anytime = config_.anytime;
+  const auto caller = std::this_thread::get_id();
   ob::PlannerTerminationCondition ptc([&] {
     if (iterations.fetch_add(1) + 1 >= max_iterations) return true;
-    if (Clock::now() >= deadline) {
-      timed_out = true;
-      return true;
-    }
-    return false;
+    // (PRM* also checks from its helper thread, whose CPU clock is not the caller's.)
+    bool late = anytime ? std::this_thread::get_id() == caller && thread_cpu_ms() >= cpu_deadline
+                        : Clock::now() >= deadline;
+    if (late) timed_out = true;
+    return timed_out.load();
   });
   ob::PlannerStatus status;
   try {
@@ -434,7 +446,7 @@ Plan OmplPlanner::plan_drive(const PlanRequest& r, const ManeuverGoal& g, const 
     points = {start, g.subgoal};
     out.cost = (g.subgoal - start).norm();
     out.note = "direct";
-  } else if (auto failed = search(si, pdef, objective, deadline, r.seed, points, exact, out)) {
+  } else if (auto failed = search(si, pdef, objective, deadline, r.budget_ms, r.seed, points, exact, out)) {
     return fail(failed->first, failed->second);
   }
 

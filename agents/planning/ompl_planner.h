@@ -28,8 +28,9 @@ struct OmplPlannerConfig {
   std::string algorithm = "rrtstar";  // rrtstar | bitstar | prmstar
   int max_iterations = 200;           // termination-condition checks per plan (deterministic cap)
   // false (default): running out of wall-clock budget is a safe stop (timeout_stop). true: the
-  // budget ends an anytime search and the best path so far is used (for comparing algorithms
-  // at equal time in `socnav bench plan`; not deterministic).
+  // budget, counted in this thread's CPU time so that a loaded machine compares fairly, ends
+  // an anytime search and the best path so far is used (for comparing algorithms at equal
+  // time in `socnav bench plan`; not deterministic).
   bool anytime = false;
   double proxemic_weight = 3.0;       // extra cost per m of path per unit of Gaussian
   double personal_margin = 0.25;      // m, hard gap kept beyond both body radii
