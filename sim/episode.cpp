@@ -201,7 +201,9 @@ void Episode::stage_record() {
         Vec2 to_person = p.position - robot_.pose.position();
         if (to_person.norm() > 1e-9) to_person.normalize();
         Vec2 robot_vel = robot_.v * Vec2(std::cos(robot_.pose.theta), std::sin(robot_.pose.theta));
-        e.robot_at_fault = robot_vel.dot(to_person) >= -p.velocity.dot(to_person);
+        // A robot that is not closing in (e.g. standing still) is never at fault.
+        double robot_closing = robot_vel.dot(to_person);
+        e.robot_at_fault = robot_closing > 1e-3 && robot_closing >= -p.velocity.dot(to_person);
       }
       log_.events.push_back(e);
     }

@@ -2,7 +2,6 @@
 # test_crowd, ...), so one area's compile error never hides another's results.
 # Benchmarks live in tests/bench/ and are not run by ctest.
 find_package(GTest REQUIRED)
-include(GoogleTest)
 
 file(GLOB test_dirs LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)
 foreach(dir ${test_dirs})
@@ -18,8 +17,12 @@ foreach(dir ${test_dirs})
   target_link_libraries(test_${area} PRIVATE sim GTest::gtest GTest::gtest_main GTest::gmock)
   target_compile_definitions(test_${area} PRIVATE
     SOCNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}" SOCNAV_BINARY_DIR="${PROJECT_BINARY_DIR}")
-  gtest_discover_tests(test_${area} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
-                       DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  # One ctest entry per executable, not per test case: every test process loads libtorch,
+  # OpenCV and OSMesa (~300 shared libraries, seconds to start), so hundreds of discovered
+  # cases would spend more time starting than testing. gtest still reports each case.
+  add_test(NAME test_${area} COMMAND test_${area} --gtest_brief=1
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(test_${area} PROPERTIES TIMEOUT 1200)
 endforeach()
 
 if(SOCNAV_BUILD_BENCH)
