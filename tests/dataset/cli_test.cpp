@@ -32,10 +32,8 @@ TEST(DatasetCli, RendersFramesAndUsesTheIdImage) {
   auto frame = socnav::model::train::read_png((out / "images" / "000000.png").string());
   EXPECT_EQ(frame.width, 384);
   EXPECT_EQ(frame.height, 384);
-  // Bad input: exit 2 with one message.
-  EXPECT_EQ(socnav("dataset /nonexistent/suite.yaml --out " + out.string()), 2);
-  EXPECT_EQ(socnav("dataset " + scenario + " --out " + out.string() + " --dpo sometimes"), 2);
-  EXPECT_EQ(socnav("dataset " + scenario + " --out " + out.string() + " --samples 0"), 2);
+  // Bad input: exit 2 with one message (each socnav start costs about a second of CPU: one case
+  // here, the rest at library level in exporter_test.cpp).
   EXPECT_EQ(socnav("dataset " + scenario + " --out " + out.string() + " --teacher nobody"), 2);
   fs::remove_all(out);
 }
