@@ -86,6 +86,7 @@ ChatReply ChatClient::ask(const sim::Image& image, const std::string& question) 
     return reply;
   }
   httplib::Client client(base_url_);
+  client.set_tcp_nodelay(true);  // headers and body go out without waiting for an ACK
   auto secs = [](double t) { return static_cast<time_t>(t); };
   auto usecs = [](double t) { return static_cast<time_t>((t - std::floor(t)) * 1e6); };
   client.set_connection_timeout(secs(options_.connect_timeout_s), usecs(options_.connect_timeout_s));

@@ -218,6 +218,7 @@ ChatServer::ChatServer(ServerOptions options, Answerer answerer) : impl_(std::ma
     int yes = 1;
     setsockopt(sock, SOL_SOCKET, SO_REUSEADDR, reinterpret_cast<const void*>(&yes), sizeof(yes));
   });
+  s.set_tcp_nodelay(true);  // no Nagle + delayed-ACK stalls on small responses
   s.set_payload_max_length(m.options.max_body_bytes);
   auto secs = [](double t) { return static_cast<time_t>(t); };
   auto usecs = [](double t) { return static_cast<time_t>((t - std::floor(t)) * 1e6); };
