@@ -378,7 +378,6 @@ struct EgoRenderer::Impl {
       glUniform2ui(glGetUniformLocation(program, "u_seed"), static_cast<GLuint>(seed_bits),
                    static_cast<GLuint>(seed_bits >> 32));
       glUniformMatrix4fv(glGetUniformLocation(program, "u_view_proj"), 1, GL_FALSE, view_proj.data());
-      set_vec3(program, "u_eye", cam.eye);
       set_vec3(program, "u_fog_colour", light.fog_colour);
       glUniform1f(glGetUniformLocation(program, "u_fog_distance"), light.fog_distance);
       set_vec3(program, "u_light", light.light);

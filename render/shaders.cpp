@@ -31,12 +31,12 @@ vec3 finish(vec3 c) {
 #endif
   return clamp(c, 0.0, 1.0);
 }
-uniform vec3 u_eye;
 uniform vec3 u_fog_colour;
 uniform float u_fog_distance;  // m; 0 = no fog
-vec3 fog(vec3 c, vec3 world) {
+// Fog by depth along the optical axis (1 / gl_FragCoord.w: free, unlike a distance).
+vec3 fog(vec3 c) {
   if (u_fog_distance <= 0.0) return c;
-  return mix(c, u_fog_colour, 1.0 - exp(-length(world - u_eye) / u_fog_distance));
+  return mix(c, u_fog_colour, 1.0 - exp(-1.0 / (gl_FragCoord.w * u_fog_distance)));
 }
 )";
 
@@ -115,7 +115,7 @@ uniform vec3 u_ground_light;      // ambient + sun for an upward-facing surface
 void main() {
   out_id = v_id;
   vec3 albedo = texture(u_ground, vec3(v_uv, float(v_material - 10))).rgb;
-  out_colour = vec4(finish(fog(albedo * u_ground_light, v_world)), 1.0);
+  out_colour = vec4(finish(fog(albedo * u_ground_light)), 1.0);
 }
 )";
 }
@@ -137,7 +137,7 @@ void main() {
     vec2 cell = fract(v_world.xy / 2.4);
     if (all(greaterThan(cell, vec2(0.4))) && all(lessThan(cell, vec2(0.6)))) lit = vec3(1.0);
   }
-  out_colour = vec4(finish(fog(lit, v_world)), 1.0);
+  out_colour = vec4(finish(fog(lit)), 1.0);
 }
 )";
 }

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include <nlohmann/json.hpp>
+#include <sys/resource.h>
 
 #include "render/ego_renderer.h"
 #include "render/image_io.h"
@@ -78,6 +79,14 @@ sim::Snapshot make_crowd(int n, std::uint64_t seed) {
   return s;
 }
 
+// CPU time of the whole process (all threads, llvmpipe's included), s: unlike wall time, it
+// hardly depends on how loaded the machine is.
+double process_cpu_seconds() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return u.ru_utime.tv_sec + u.ru_stime.tv_sec + 1e-6 * (u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+}
+
 // Moves everyone one 20 Hz step so no two frames are the same.
 void advance(sim::Snapshot& s, double dt) {
   s.t += dt;
@@ -100,21 +109,26 @@ int run(const BenchArgs& a) {
   options.depth = a.depth;
   options.ids = a.ids;
 
+  // Context creation and the first frame (shaders compile on first use) are timed apart.
+  const auto setup_start = std::chrono::steady_clock::now();
   render::EgoRenderer renderer;
   sim::Snapshot snap = make_crowd(a.people, 7);
   render::EgoOptions count_options = options;
   count_options.ids = true;
   render::EgoFrame first = renderer.render(snap, scenario, count_options);  // warm-up, visibility
+  const double first_frame_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - setup_start).count();
   if (!a.out.empty()) render::write_png(a.out, first.rgb);
   std::vector<bool> seen(a.people, false);
   for (auto id : first.ids)
     if (render::person_of(id) >= 0) seen[render::person_of(id)] = true;
   int visible = static_cast<int>(std::count(seen.begin(), seen.end(), true));
 
-  std::vector<double> fps;
+  std::vector<double> fps, cpu_ms;
   std::uint64_t checksum = 0;
   for (int r = 0; r < a.runs; ++r) {
     sim::Snapshot s = snap;
+    const double cpu_start = process_cpu_seconds();
     auto start = std::chrono::steady_clock::now();
     for (int f = 0; f < a.frames; ++f) {
       options.noise_seed = static_cast<std::uint64_t>(f);
@@ -124,10 +138,15 @@ int run(const BenchArgs& a) {
     }
     double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     fps.push_back(a.frames / seconds);
+    cpu_ms.push_back(1000.0 * (process_cpu_seconds() - cpu_start) / a.frames);
   }
-  std::vector<double> sorted = fps;
-  std::sort(sorted.begin(), sorted.end());
-  const double median = sorted[sorted.size() / 2];
+  auto median_of = [](std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    return v[v.size() / 2];
+  };
+  const double median = median_of(fps);
+  double load[3] = {0, 0, 0};
+  if (getloadavg(load, 3) < 1) load[0] = -1;
   const char* lp_threads = std::getenv("LP_NUM_THREADS");
   nlohmann::json j = {{"bench", "render"},
                       {"people", a.people},
@@ -142,6 +161,10 @@ int run(const BenchArgs& a) {
                       {"fps", fps},
                       {"fps_median", median},
                       {"ms_per_frame_median", 1000.0 / median},
+                      {"cpu_ms_per_frame", cpu_ms},
+                      {"cpu_ms_per_frame_median", median_of(cpu_ms)},
+                      {"load_average_1min", load[0]},
+                      {"first_frame_ms", first_frame_ms},
                       {"lp_num_threads", lp_threads ? lp_threads : "default"},
                       {"gl", renderer.description()},
                       {"checksum", checksum}};
