@@ -29,6 +29,9 @@ struct EpisodeRecord {
   MetricValues metrics;       // the profile's outputs, in order
   // Diagnostics, never compared: wall time of the episode, of setup and of metrics (ms).
   double wall_ms = 0, setup_ms = 0, metrics_ms = 0;
+  // Decisions whose plan hit the planner's wall-clock budget (a safe stop instead of the plan):
+  // the one way machine load can change an episode, so sweeps report it.
+  long plan_timeouts = 0;
   std::string trajectory;     // decimated robot/people paths as JSON (see docs/sweeps.md)
 
   bool ok() const { return status == "ok"; }

@@ -21,7 +21,8 @@ CREATE TABLE episodes(
   variation TEXT NOT NULL, seed INTEGER NOT NULL, policy TEXT NOT NULL, config_hash TEXT NOT NULL,
   status TEXT NOT NULL CHECK (status IN ('ok', 'failed')), outcome TEXT NOT NULL,
   error TEXT NOT NULL, steps INTEGER NOT NULL, sim_time REAL NOT NULL,
-  wall_ms REAL NOT NULL, setup_ms REAL NOT NULL, metrics_ms REAL NOT NULL);
+  wall_ms REAL NOT NULL, setup_ms REAL NOT NULL, metrics_ms REAL NOT NULL,
+  plan_timeouts INTEGER NOT NULL);
 CREATE TABLE metrics(key TEXT NOT NULL, ord INTEGER NOT NULL, name TEXT NOT NULL, value REAL,
   PRIMARY KEY (key, name)) WITHOUT ROWID;
 CREATE TABLE trajectories(key TEXT PRIMARY KEY, data TEXT NOT NULL);
@@ -35,7 +36,7 @@ const std::map<std::string, std::vector<std::string>>& required_columns() {
       {"meta", {"key", "value"}},
       {"episodes", {"key", "idx", "scenario", "scenario_file", "variation", "seed", "policy",
                     "config_hash", "status", "outcome", "error", "steps", "sim_time", "wall_ms",
-                    "setup_ms", "metrics_ms"}},
+                    "setup_ms", "metrics_ms", "plan_timeouts"}},
       {"metrics", {"key", "ord", "name", "value"}},
       {"trajectories", {"key", "data"}},
       {"maps", {"scenario", "variation", "data"}},
@@ -197,8 +198,8 @@ ResultsDb ResultsDb::open_for_append(const std::string& path) {
 void ResultsDb::prepare_statements() {
   const char* sql[] = {
       "INSERT OR REPLACE INTO episodes(key, idx, scenario, scenario_file, variation, seed, policy,"
-      " config_hash, status, outcome, error, steps, sim_time, wall_ms, setup_ms, metrics_ms)"
-      " VALUES(?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
+      " config_hash, status, outcome, error, steps, sim_time, wall_ms, setup_ms, metrics_ms,"
+      " plan_timeouts) VALUES(?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
       "DELETE FROM metrics WHERE key = ?",
       "INSERT INTO metrics(key, ord, name, value) VALUES(?, ?, ?, ?)",
       "INSERT OR REPLACE INTO trajectories(key, data) VALUES(?, ?)",
@@ -243,6 +244,7 @@ void ResultsDb::insert(const eval::EpisodeRecord& e, const std::string& map_json
     sqlite3_bind_double(s, 14, e.wall_ms);
     sqlite3_bind_double(s, 15, e.setup_ms);
     sqlite3_bind_double(s, 16, e.metrics_ms);
+    sqlite3_bind_int64(s, 17, e.plan_timeouts);
     check(sqlite3_step(s), db_, "insert episode");
     bind_text(statements_[1], 1, e.key);
     check(sqlite3_step(statements_[1]), db_, "delete metrics");
@@ -289,8 +291,8 @@ eval::ResultSet read_results(const std::string& dir_or_file, bool with_trajector
   {
     Statement q(db,
                 "SELECT key, idx, scenario, scenario_file, variation, seed, policy, config_hash,"
-                " status, outcome, error, steps, sim_time, wall_ms, setup_ms, metrics_ms"
-                " FROM episodes ORDER BY idx, key",
+                " status, outcome, error, steps, sim_time, wall_ms, setup_ms, metrics_ms,"
+                " plan_timeouts FROM episodes ORDER BY idx, key",
                 path);
     while (q.step(db, path)) {
       eval::EpisodeRecord e;
@@ -310,6 +312,7 @@ eval::ResultSet read_results(const std::string& dir_or_file, bool with_trajector
       e.wall_ms = q.real(13);
       e.setup_ms = q.real(14);
       e.metrics_ms = q.real(15);
+      e.plan_timeouts = static_cast<long>(q.integer(16));
       by_key[e.key] = r.episodes.size();
       r.episodes.push_back(std::move(e));
     }

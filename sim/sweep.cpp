@@ -111,6 +111,8 @@ eval::EpisodeRecord run_job(const Job& job, const SweepOptions& o, double prep_s
     info.reference_path = entry.reference_path;
     r.metrics = eval::compute_metrics(result.log, info, o.metrics_profile);
     r.metrics_ms = ms_since(t1);
+    for (const auto& d : result.log.decisions)
+      if (d.plan_status == agents::to_string(agents::PlanStatus::kTimeoutStop)) ++r.plan_timeouts;
     r.outcome = to_string(result.log.outcome);
     r.steps = static_cast<long>(result.log.steps.size());
     r.sim_time = result.log.steps.empty() ? 0.0 : result.log.steps.back().t;
@@ -351,6 +353,7 @@ SweepSummary run_sweep(const scenarios::Suite& suite, const SweepOptions& o) {
       summary.metrics_ms_total += record.metrics_ms;
       ++summary.ran;
       if (!record.ok()) ++summary.failed;
+      if (record.plan_timeouts > 0) ++summary.plan_timeout_episodes;
       ++done;
       if (o.on_progress) o.on_progress(done, static_cast<long>(pending.size()));
     }

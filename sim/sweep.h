@@ -23,7 +23,7 @@ struct SweepOptions {
   int shard_count = 1;           //   shard_index (0-based)
   std::string metrics_profile = "socnav";
   double max_time = 0;           // s; > 0 overrides every scenario's time limit
-  std::string planner = "straight";
+  std::string planner = agents::kDefaultPlanner;
   std::string model_dir;
   double trajectory_dt = 0.2;    // s between stored trajectory samples
   // Camera frames for policies that need them, made per episode from its seed (may be empty).
@@ -40,6 +40,7 @@ struct SweepSummary {
   long already_stored = 0;   // skipped on resume
   long ran = 0;
   long failed = 0;           // of those that ran
+  long plan_timeout_episodes = 0;  // of those, episodes where a plan hit its wall-clock budget
   double wall_s = 0;
   // Per-episode sweep overhead (ms): setup (scenario lookup, hash, options) + storage (one
   // transaction), medians over the episodes that ran. Diagnostic only.

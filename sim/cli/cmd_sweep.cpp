@@ -21,7 +21,7 @@ struct SweepArgs {
   std::string shard = "0/1";
   std::string metrics_profile = eval::kDefaultProfile;
   double max_time = 0;
-  std::string planner = "straight";
+  std::string planner = agents::kDefaultPlanner;
   std::string model_dir;
 };
 
@@ -65,6 +65,11 @@ int run(const SweepArgs& a) {
     std::printf("per-episode overhead (medians): setup %.3f ms, storage %.3f ms; metrics %.2f ms\n",
                 s.setup_ms_median, s.storage_ms_median, s.metrics_ms_median);
   std::printf("-> %s, %s\n", s.db_path.c_str(), s.csv_path.c_str());
+  if (s.plan_timeout_episodes > 0) {
+    std::fprintf(stderr, "socnav: warning: in %ld episode(s) a plan hit the planner's wall-clock "
+                 "budget and became a safe stop; those results can depend on machine load "
+                 "(column plan_timeouts; try a lower -j)\n", s.plan_timeout_episodes);
+  }
   if (s.failed > 0) {
     std::fprintf(stderr, "socnav: warning: %ld episode(s) failed; their reasons are in the "
                  "'error' column (socnav report lists them)\n", s.failed);

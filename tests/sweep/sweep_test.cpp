@@ -86,10 +86,13 @@ struct Workspace {
   }
 };
 
+// The straight planner: these tests are about the sweep machinery, and the OMPL planner's
+// wall-clock budget could turn a plan into a safe stop on a loaded machine.
 sim::SweepOptions options(const std::string& out, int jobs) {
   sim::SweepOptions o;
   o.out_dir = out;
   o.jobs = jobs;
+  o.planner = "straight";
   return o;
 }
 
@@ -410,7 +413,10 @@ TEST(Report, RendersEveryPolicyWithEmbeddedPlots) {
 TEST(Cli, SweepCompareRegressReportAndBadInput) {
   Workspace w(2);
   std::string out;
-  ASSERT_EQ(socnav_cli("sweep " + w.path("suite.yaml") + " -j 2 --out " + w.path("out"), &out), 0)
+  ASSERT_EQ(socnav_cli("sweep " + w.path("suite.yaml") + " -j 2 --planner straight --out " +
+                           w.path("out"),
+                       &out),
+            0)
       << out;
   EXPECT_EQ(socnav_cli("compare " + w.path("out") + " --format md", &out), 0) << out;
   EXPECT_NE(out.find("| success ↑ |"), std::string::npos) << out;
