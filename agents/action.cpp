@@ -31,7 +31,7 @@ const std::set<std::string>& known_verbs() {
       "edge",     "slide",  "pull",      "sidestep",   "nudge",   "deviate", "adjust",
       "rotate",   "pivot",  "swing",     "travel",     "roll",    "make",    "take",
       "brake",    "freeze", "stand",     "tail",       "fall",    "press",   "ease",
-      "come",     "cross",  "avoid",     "allow",      "circle",  "get",     "cut"};
+      "come",     "cross",  "avoid",     "circle",     "get",     "cut"};
   return kVerbs;
 }
 
@@ -136,8 +136,7 @@ std::vector<Clause> tokenize(const std::string& text, int& word_count) {
           if (i + r.size() > rc.size()) continue;
           if (std::equal(r.begin(), r.end(), rc.begin() + static_cast<long>(i))) cut = true;
         }
-        // "to avoid" right after a negator is itself a negation ("try not to avoid" is too
-        // rare to matter); a bare "avoid <verb>ing" is handled as a negator below.
+        // A bare "avoid <verb>ing" (no "to") is a negator, handled in negated_at().
       }
       if (cut) continue;
       current.push_back({w, stem(w)});
@@ -154,7 +153,6 @@ std::vector<Clause> tokenize(const std::string& text, int& word_count) {
 
 enum class Family {
   kForward, kStop, kSlowDown, kSpeedUp, kTurn, kVeer, kYield, kFollow, kBackUp,
-  kNegatedMotion,  // "do not move" is a stop; kept apart so its negation is not a double one
 };
 
 struct Pattern {
@@ -806,7 +804,6 @@ ParseResult parse_action(const std::string& text) {
   switch (primary.family) {
     case Family::kForward: a.maneuver = Maneuver::kContinueForward; break;
     case Family::kStop: a.maneuver = Maneuver::kStop; break;
-    case Family::kNegatedMotion: a.maneuver = Maneuver::kStop; break;
     case Family::kSlowDown: a.maneuver = Maneuver::kSlowDown; break;
     case Family::kSpeedUp: a.maneuver = Maneuver::kSpeedUp; break;
     case Family::kTurn:
