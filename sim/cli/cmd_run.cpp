@@ -24,7 +24,7 @@ struct RunArgs {
   std::string model_dir;
   std::string endpoint;
   std::string api_model;
-  std::string planner = "straight";
+  std::string planner = agents::kDefaultPlanner;
   std::string metrics_profile = eval::kDefaultProfile;
   bool video = false, frames = false;
   std::string video_rate = "decision";
