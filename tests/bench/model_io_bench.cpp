@@ -82,6 +82,17 @@ void BM_PngDecode(benchmark::State& state) {
 }
 BENCHMARK(BM_PngDecode)->Arg(384)->Unit(benchmark::kMillisecond);
 
+// The same decision without sockets: request JSON built, parsed, image decoded, answered.
+void BM_DecisionNoSockets(benchmark::State& state) {
+  sim::Image im = test_frame(static_cast<int>(state.range(0)));
+  ChatClientOptions co;
+  for (auto _ : state) {
+    std::string body = chat_request_json(co, im, "What should the robot do?");
+    benchmark::DoNotOptimize(handle_chat_completion(body, ServerOptions{}, image_rule_answer));
+  }
+}
+BENCHMARK(BM_DecisionNoSockets)->Arg(384)->Unit(benchmark::kMillisecond);
+
 void BM_HttpDecisionRoundTrip(benchmark::State& state) {
   ServerOptions so;
   so.port = 0;
