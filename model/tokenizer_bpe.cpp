@@ -9,8 +9,10 @@
 #include <climits>
 #include <cstdio>
 #include <fstream>
+#include <functional>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <queue>
 #include <sstream>
 #include <stdexcept>
 
@@ -465,22 +467,40 @@ void BpeTokenizer::bpe_word(const std::string& word, std::vector<int>& out) cons
     // else unreachable: the constructor checked that every byte symbol is in the vocabulary.
     i += n;
   }
-  while (symbols.size() > 1) {
-    int best_rank = INT_MAX, best_result = -1;
-    size_t best_i = 0;
-    for (size_t i = 0; i + 1 < symbols.size(); ++i) {
-      auto it = merge_of_.find(pair_key(symbols[i], symbols[i + 1]));
-      if (it != merge_of_.end() && it->second.rank < best_rank) {
-        best_rank = it->second.rank;
-        best_result = it->second.result;
-        best_i = i;
-      }
-    }
-    if (best_result < 0) break;
-    symbols[best_i] = best_result;
-    symbols.erase(symbols.begin() + static_cast<std::ptrdiff_t>(best_i) + 1);
+  if (symbols.size() < 2) {
+    out.insert(out.end(), symbols.begin(), symbols.end());
+    return;
   }
-  out.insert(out.end(), symbols.begin(), symbols.end());
+  // Lowest rank first, leftmost on ties: a heap of candidate pairs over a linked list of
+  // symbols, O(n log n) so even a megabyte-long "word" (a base64 blob) encodes quickly. An entry
+  // is stale once either side has been merged away; it is checked when popped.
+  const int n = static_cast<int>(symbols.size());
+  std::vector<int> prev(n), next(n);
+  for (int i = 0; i < n; ++i) prev[i] = i - 1, next[i] = i + 1 < n ? i + 1 : -1;
+  struct Candidate {
+    int rank, left, left_id, right_id;
+    bool operator>(const Candidate& o) const { return rank != o.rank ? rank > o.rank : left > o.left; }
+  };
+  std::priority_queue<Candidate, std::vector<Candidate>, std::greater<Candidate>> heap;
+  auto push = [&](int left) {
+    if (left < 0 || next[left] < 0) return;
+    auto it = merge_of_.find(pair_key(symbols[left], symbols[next[left]]));
+    if (it != merge_of_.end()) heap.push({it->second.rank, left, symbols[left], symbols[next[left]]});
+  };
+  for (int i = 0; i + 1 < n; ++i) push(i);
+  while (!heap.empty()) {
+    Candidate c = heap.top();
+    heap.pop();
+    int right = next[c.left];
+    if (symbols[c.left] != c.left_id || right < 0 || symbols[right] != c.right_id) continue;  // stale
+    symbols[c.left] = merge_of_.at(pair_key(c.left_id, c.right_id)).result;
+    symbols[right] = -1;  // merged away
+    next[c.left] = next[right];
+    if (next[right] >= 0) prev[next[right]] = c.left;
+    push(prev[c.left]);
+    push(c.left);
+  }
+  for (int i = 0; i >= 0; i = next[i]) out.push_back(symbols[i]);
 }
 
 std::vector<int> BpeTokenizer::encode(const std::string& text) const {

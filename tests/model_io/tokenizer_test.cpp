@@ -192,6 +192,16 @@ TEST_F(TinyBpe, MergesByRank) {
   EXPECT_EQ(tok_->encode(""), Ids{});
 }
 
+TEST_F(TinyBpe, TiesGoLeftmostAndLongWordsStayFast) {
+  const auto byte = gpt2_byte_ids();
+  EXPECT_EQ(tok_->encode("lll"), Ids({257, byte['l']}));  // (l l) l, not l (l l)
+  // A 200001-letter "word" (think of a base64 blob in the text): O(n log n) merging.
+  Ids ids = tok_->encode(std::string(200001, 'l'));
+  ASSERT_EQ(ids.size(), 100001u);
+  EXPECT_EQ(ids.front(), 257);
+  EXPECT_EQ(ids.back(), byte['l']);
+}
+
 TEST_F(TinyBpe, RankOrderChangesTheResult) {
   std::vector<std::pair<std::string, std::string>> reversed = {{"a", "b"}, {"b", "c"}};
   auto t = BpeTokenizer::from_json_text(tokenizer_json(reversed).dump(), "reversed");
