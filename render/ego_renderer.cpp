@@ -98,11 +98,11 @@ bool in_view(const Camera& cam, const Eigen::Vector3f& centre, float radius) {
 struct EgoRenderer::Impl {
   // Programs of one noise variant (index 0 without sensor noise, 1 with).
   struct Programs {
-    GLuint ground = 0, lit_static = 0, lit_instanced = 0, shadow = 0, sky = 0;
+    GLuint ground = 0, lit_static = 0, lit_instanced = 0, shadow = 0;
   };
   std::unique_ptr<GlContext> context;
   std::array<Programs, 2> programs;
-  GLuint sky_vao = 0, ground_tex = 0;
+  GLuint ground_tex = 0;
   std::array<GpuMesh, kMeshKinds> meshes;
   GLuint instance_buffer = 0;
   size_t instance_capacity = 0;  // instances the buffer holds
@@ -121,7 +121,6 @@ struct EgoRenderer::Impl {
 
   Impl() {
     context = GlContext::create();
-    glGenVertexArrays(1, &sky_vao);
     upload_ground_textures();
     glGenBuffers(1, &instance_buffer);
     for (int k = 0; k < kMeshKinds; ++k) upload_mesh(static_cast<MeshKind>(k));
@@ -141,7 +140,6 @@ struct EgoRenderer::Impl {
     p.lit_instanced =
         link_program("lit instanced", shaders::instanced_vertex(), shaders::lit_fragment(noise));
     p.shadow = link_program("shadow", shaders::instanced_vertex(), shaders::shadow_fragment());
-    p.sky = link_program("sky", shaders::sky_vertex(), shaders::sky_fragment(noise));
     glUseProgram(p.ground);
     glUniform1i(glGetUniformLocation(p.ground, "u_ground"), 0);
     return p;
@@ -232,7 +230,8 @@ struct EgoRenderer::Impl {
     };
     storage(colour_rb, GL_RGBA8, GL_COLOR_ATTACHMENT0);
     storage(id_rb, GL_R16UI, GL_COLOR_ATTACHMENT1);
-    storage(depth_rb, GL_DEPTH32F_STENCIL8, GL_DEPTH_STENCIL_ATTACHMENT);
+    // 24-bit depth: 1 mm resolution at 30 m, 1 cm at 100 m; half the bytes of 32F + stencil.
+    storage(depth_rb, GL_DEPTH24_STENCIL8, GL_DEPTH_STENCIL_ATTACHMENT);
     if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
       throw std::runtime_error("render: framebuffer " + std::to_string(width) + "x" +
                                std::to_string(height) + " is incomplete");
@@ -390,8 +389,10 @@ struct EgoRenderer::Impl {
     glViewport(0, 0, w, h);
     const GLenum both[2] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1};
     glDrawBuffers(options.ids ? 2 : 1, both);
-    const GLfloat clear_colour[4] = {0.18f, 0.18f, 0.19f, 1.0f};  // indoor: beyond the map
-    glClearBufferfv(GL_COLOR, 0, clear_colour);
+    // Indoors: dark grey beyond the map. Outdoors: alpha 0 marks the pixels nothing covered,
+    // which read_back fills with the sky (a full-screen sky pass costs as much as the ground).
+    const GLfloat indoor_clear[4] = {0.18f, 0.18f, 0.19f, 1.0f}, sky_clear[4] = {0, 0, 0, 0};
+    glClearBufferfv(GL_COLOR, 0, indoor ? indoor_clear : sky_clear);
     if (options.ids) {
       const GLuint zero[4] = {0, 0, 0, 0};
       glClearBufferuiv(GL_COLOR, 1, zero);
@@ -447,26 +448,45 @@ struct EgoRenderer::Impl {
       if (options.ids) glColorMaski(1, GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
       glDisable(GL_BLEND);
     }
-    if (!indoor) {  // sky where nothing else was drawn (depth still 1)
-      use(prog.sky);
-      set_vec3(prog.sky, "u_forward", cam.forward);
-      set_vec3(prog.sky, "u_right", cam.right);
-      set_vec3(prog.sky, "u_up", cam.up);
-      glUniform2f(glGetUniformLocation(prog.sky, "u_tan_half_fov"), cam.tan_half_hfov,
-                  cam.tan_half_vfov);
-      set_vec3(prog.sky, "u_horizon", kHorizon);
-      set_vec3(prog.sky, "u_zenith", kZenith);
-      glBindVertexArray(sky_vao);
-      glDrawArrays(GL_TRIANGLES, 0, 3);
-    }
     glDepthMask(GL_TRUE);
     glDepthFunc(GL_LESS);
     glBindVertexArray(0);
     check_gl("egocentric frame");
-    return read_back(w, h, options);
+    Sky sky;
+    if (!indoor) sky = make_sky(cam, exposure, noise_amp, seed_bits);
+    return read_back(w, h, options, sky);
   }
 
-  EgoFrame read_back(int w, int h, const EgoOptions& options) {
+  // The sky behind everything outdoors: a horizon-to-zenith gradient by the elevation of the
+  // ray through each row's centre (the camera never rolls), with the frame's exposure and noise.
+  struct Sky {
+    bool enabled = false;
+    std::vector<std::array<float, 3>> rows;  // (H) colour, 0..255
+    float noise = 0;                         // peak noise, 0..255
+    std::uint64_t seed = 0;
+  };
+
+  static Sky make_sky(const Camera& cam, float exposure, float noise_amp, std::uint64_t seed) {
+    Sky sky;
+    sky.enabled = true;
+    sky.noise = 255.0f * noise_amp;
+    sky.seed = seed;
+    sky.rows.resize(cam.height);
+    for (int y = 0; y < cam.height; ++y) {
+      const float ndc_y = 1.0f - 2.0f * (static_cast<float>(y) + 0.5f) / static_cast<float>(cam.height);
+      const Eigen::Vector3f ray = (cam.forward + ndc_y * cam.tan_half_vfov * cam.up).normalized();
+      const float t = std::pow(std::max(ray.z(), 0.0f), 0.55f);
+      const Eigen::Vector3f c = 255.0f * exposure * (kHorizon + t * (kZenith - kHorizon));
+      sky.rows[y] = {c.x(), c.y(), c.z()};
+    }
+    return sky;
+  }
+
+  static std::uint8_t sky_byte(float v) {
+    return static_cast<std::uint8_t>(std::clamp(std::lround(v), 0L, 255L));
+  }
+
+  EgoFrame read_back(int w, int h, const EgoOptions& options, const Sky& sky) {
     EgoFrame frame;
     const size_t n = static_cast<size_t>(w) * h;
     glPixelStorei(GL_PACK_ALIGNMENT, 1);
@@ -480,6 +500,22 @@ struct EgoRenderer::Impl {
       const std::uint8_t* src = &rgba[static_cast<size_t>(h - 1 - y) * w * 4];
       std::uint8_t* dst = &frame.rgb.rgb[static_cast<size_t>(y) * w * 3];
       for (int x = 0; x < w; ++x) {
+        if (sky.enabled && src[4 * x + 3] == 0) {
+          const auto& c = sky.rows[y];
+          if (sky.noise > 0) {  // triangular noise per channel, like the shaders' finish()
+            std::uint64_t r = sim::mix64(sky.seed ^ (static_cast<std::uint64_t>(y) * w + x));
+            for (int k = 0; k < 3; ++k, r >>= 21) {
+              const float u = static_cast<float>(r & 0x3ff) / 1023.0f +
+                              static_cast<float>((r >> 10) & 0x3ff) / 1023.0f - 1.0f;
+              dst[3 * x + k] = sky_byte(c[k] + sky.noise * u);
+            }
+          } else {
+            dst[3 * x] = sky_byte(c[0]);
+            dst[3 * x + 1] = sky_byte(c[1]);
+            dst[3 * x + 2] = sky_byte(c[2]);
+          }
+          continue;
+        }
         dst[3 * x] = src[4 * x];
         dst[3 * x + 1] = src[4 * x + 1];
         dst[3 * x + 2] = src[4 * x + 2];

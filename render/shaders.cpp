@@ -151,37 +151,4 @@ void main() {
 )";
 }
 
-std::string sky_vertex() {
-  return R"(#version 330 core
-out vec2 v_ndc;
-void main() {
-  vec2 p = vec2(float((gl_VertexID & 1) * 4 - 1), float((gl_VertexID & 2) * 2 - 1));
-  v_ndc = p;
-  gl_Position = vec4(p, 1.0, 1.0);  // depth 1: drawn only where nothing else was
-}
-)";
-}
-
-std::string sky_fragment(bool noise) {
-  return header(noise) + R"(
-in vec2 v_ndc;
-layout(location = 0) out vec4 out_colour;
-layout(location = 1) out uint out_id;
-uniform vec3 u_forward;
-uniform vec3 u_right;
-uniform vec3 u_up;
-uniform vec2 u_tan_half_fov;
-uniform vec3 u_horizon;
-uniform vec3 u_zenith;
-)" + kFinish + R"(
-void main() {
-  vec3 ray = normalize(u_forward + v_ndc.x * u_tan_half_fov.x * u_right +
-                       v_ndc.y * u_tan_half_fov.y * u_up);
-  float e = max(ray.z, 0.0);
-  out_colour = vec4(finish(mix(u_horizon, u_zenith, pow(e, 0.55))), 1.0);
-  out_id = 0u;
-}
-)";
-}
-
 }  // namespace socnav::render::shaders

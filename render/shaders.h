@@ -12,7 +12,5 @@ std::string instanced_vertex();  // people parts and shadows: unit meshes + per-
 std::string ground_fragment(bool noise);  // textured ground (sampler2DArray by surface)
 std::string lit_fragment(bool noise);     // walls, doors, obstacles, ceiling, people
 std::string shadow_fragment();            // translucent blob shadow
-std::string sky_vertex();                 // one full-screen triangle at the far plane
-std::string sky_fragment(bool noise);     // horizon-to-zenith gradient along the view ray
 
 }  // namespace socnav::render::shaders
