@@ -407,7 +407,7 @@ struct EgoRenderer::Impl {
     glEnable(GL_DEPTH_TEST);
     glDepthFunc(GL_LESS);
 
-    // Occluders first, nearest first, so hidden ground and sky pixels are never shaded.
+    // Occluders first, nearest first, so hidden ground pixels are never shaded.
     const int disc = static_cast<int>(MeshKind::kDisc);
     use(prog.lit_instanced);
     for (int k = 0; k < kMeshKinds; ++k) {

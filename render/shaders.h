@@ -1,8 +1,8 @@
 #pragma once
 // GLSL 3.30 core sources of the egocentric renderer, compiled once per GL context. Each kind of
-// surface has its own small program: llvmpipe runs every branch of a shader for every pixel, so
-// one big shader with a material switch costs the sum of all materials. `noise` compiles the
-// sensor-noise variant of a fragment shader.
+// surface has its own small program (on llvmpipe a shader's cost is paid for every pixel it
+// shades, so materials do not share one big switch). `noise` compiles the sensor-noise variant
+// of a fragment shader. There is no sky shader: the read-back fills uncovered pixels.
 #include <string>
 
 namespace socnav::render::shaders {
