@@ -25,6 +25,7 @@ namespace {
 using Json = nlohmann::ordered_json;
 
 constexpr int kMaxTokenId = 16 * 1024 * 1024;  // sanity bound on ids in a tokenizer file
+constexpr size_t kShortWord = 48;  // symbols; above it bpe_word merges from a heap
 
 // GPT-2 pattern, exactly as in the reference (openai/gpt-2 encoder.py, HF ByteLevel).
 constexpr const char* kGpt2Pattern =
@@ -467,13 +468,29 @@ void BpeTokenizer::bpe_word(const std::string& word, std::vector<int>& out) cons
     // else unreachable: the constructor checked that every byte symbol is in the vocabulary.
     i += n;
   }
-  if (symbols.size() < 2) {
+  // Lowest rank first, leftmost on ties. Short words (nearly all): scan for the best pair.
+  if (symbols.size() <= kShortWord) {
+    while (symbols.size() > 1) {
+      int best_rank = INT_MAX, best_result = -1;
+      size_t best_i = 0;
+      for (size_t i = 0; i + 1 < symbols.size(); ++i) {
+        auto it = merge_of_.find(pair_key(symbols[i], symbols[i + 1]));
+        if (it != merge_of_.end() && it->second.rank < best_rank) {
+          best_rank = it->second.rank;
+          best_result = it->second.result;
+          best_i = i;
+        }
+      }
+      if (best_result < 0) break;
+      symbols[best_i] = best_result;
+      symbols.erase(symbols.begin() + static_cast<std::ptrdiff_t>(best_i) + 1);
+    }
     out.insert(out.end(), symbols.begin(), symbols.end());
     return;
   }
-  // Lowest rank first, leftmost on ties: a heap of candidate pairs over a linked list of
-  // symbols, O(n log n) so even a megabyte-long "word" (a base64 blob) encodes quickly. An entry
-  // is stale once either side has been merged away; it is checked when popped.
+  // Long words (a base64 blob in the text): the same order from a heap of candidate pairs over
+  // a linked list of symbols, O(n log n) instead of quadratic. An entry is stale once either
+  // side has been merged away; it is checked when popped.
   const int n = static_cast<int>(symbols.size());
   std::vector<int> prev(n), next(n);
   for (int i = 0; i < n; ++i) prev[i] = i - 1, next[i] = i + 1 < n ? i + 1 : -1;

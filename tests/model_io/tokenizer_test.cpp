@@ -195,6 +195,14 @@ TEST_F(TinyBpe, MergesByRank) {
 TEST_F(TinyBpe, TiesGoLeftmostAndLongWordsStayFast) {
   const auto byte = gpt2_byte_ids();
   EXPECT_EQ(tok_->encode("lll"), Ids({257, byte['l']}));  // (l l) l, not l (l l)
+  // Short words are merged by scanning, long ones from a heap: the same result either side of
+  // the switch (48 symbols).
+  for (size_t n : {47u, 48u, 49u, 97u}) {
+    Ids run = tok_->encode("he" + std::string(n, 'l') + "o");
+    EXPECT_EQ(run.front(), 258) << n;  // he ll -> hell
+    EXPECT_EQ(tok_->decode(run), "he" + std::string(n, 'l') + "o");
+    EXPECT_EQ(run.size(), 1 + (n - 2) / 2 + (n % 2) + 1) << n;
+  }
   // A 200001-letter "word" (think of a base64 blob in the text): O(n log n) merging.
   Ids ids = tok_->encode(std::string(200001, 'l'));
   ASSERT_EQ(ids.size(), 100001u);
