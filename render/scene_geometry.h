@@ -21,7 +21,7 @@ inline constexpr int kMaxPersonId = kWallIdBase - kPersonIdBase - 1;
 // Shading models, shared with the shaders (shaders.cpp).
 enum class Material : int {
   kPlain = 0,    // lit albedo
-  kWall = 1,     // lit albedo with a panel/skirting pattern (uv: along, up in m)
+  kWall = 1,     // lit albedo, darker skirting below 0.1 m (uv: along the wall, up, in m)
   kCeiling = 3,  // ceiling panels and lights
   kGround = 10,  // + static_cast<int>(sim::Surface): textured ground (uv: texture coordinates)
 };

@@ -22,7 +22,7 @@ struct RenderArgs {
   std::string depth, ids, topdown;
   std::uint64_t seed = 0;
   std::string policy;
-  std::string planner = "straight";
+  std::string planner = agents::kDefaultPlanner;  // the same episode `socnav run` gives
   std::string model_dir;
 };
 
