@@ -68,9 +68,15 @@ int run(const ServeArgs& a) {
   sigemptyset(&sa.sa_mask);
   sigaction(SIGINT, &sa, nullptr);
   sigaction(SIGTERM, &sa, nullptr);
+  signal(SIGPIPE, SIG_IGN);  // a client that hangs up mid-answer must not end the server
 
   model::ChatServer server(options, answerer);
-  int port = server.bind();
+  int port = 0;
+  try {
+    port = server.bind();
+  } catch (const std::runtime_error& e) {
+    throw UsageError(e.what());  // the address the user asked for is taken: bad input, exit 2
+  }
   std::printf("socnav serve: %s  on http://%s:%d  (POST /v1/chat/completions, GET /v1/models, /health)\n",
               what.c_str(), a.host.c_str(), port);
   std::fflush(stdout);
@@ -81,6 +87,7 @@ int run(const ServeArgs& a) {
     server.stop();
   });
   server.listen();
+  on_signal(0);  // release the waiter if listen ended on its own
   waiter.join();
   std::printf("socnav serve: stopped after %ld requests\n", server.requests_served());
   return 0;
