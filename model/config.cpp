@@ -661,8 +661,26 @@ VlmConfig vlm_preset(const std::string& name) {
   } else if (name == "tiny") {
     c.vision = vision_preset("tiny-siglip");
     c.lm = lm_preset("tiny-phi");
+  } else if (name == "esocialnav-tiny") {
+    // The embedded model's sizes (mirrors model/train/configs/esocialnav-tiny.yaml).
+    c.vision = vision_preset("tiny-siglip");
+    c.vision.hidden_size = 96;
+    c.vision.num_layers = 4;
+    c.vision.num_heads = 4;
+    c.vision.intermediate_size = 384;
+    c.vision.image_size = 96;
+    c.vision.patch_size = 16;
+    c.lm = lm_preset("tiny-phi");
+    c.lm.vocab_size = 768;
+    c.lm.hidden_size = 128;
+    c.lm.num_layers = 2;
+    c.lm.num_heads = c.lm.num_kv_heads = 4;
+    c.lm.head_dim = 32;
+    c.lm.intermediate_size = 512;
+    c.lm.max_position_embeddings = 512;
   } else {
-    throw std::invalid_argument("unknown model preset '" + name + "' (known: phi2-siglip, tiny)");
+    throw std::invalid_argument("unknown model preset '" + name +
+                                "' (known: phi2-siglip, tiny, esocialnav-tiny)");
   }
   c.processor = default_processor(c.vision);
   c.projector = parse_projector_type("mlp2x_gelu", c.vision.hidden_size, c.lm.hidden_size, name);

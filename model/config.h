@@ -147,7 +147,8 @@ nlohmann::json to_json(const VlmConfig& c);
 
 // Named configurations for tests and benchmarks: "phi2" (Phi-2 2.7B LM sizes), "tiny-phi",
 // "tiny-llama", "tiny-stablelm" (a few layers of width 64), "siglip-so400m", "tiny-siglip",
-// "tiny-clip", "tiny-dinov2"; vlm_preset("phi2-siglip") and "tiny" combine them.
+// "tiny-clip", "tiny-dinov2"; vlm_preset("phi2-siglip"), "tiny" and "esocialnav-tiny" (the
+// embedded model's sizes, model/train/configs/esocialnav-tiny.yaml) combine them.
 LmConfig lm_preset(const std::string& name);
 VisionConfig vision_preset(const std::string& name);
 VlmConfig vlm_preset(const std::string& name);

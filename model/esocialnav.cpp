@@ -14,6 +14,7 @@
 #include "model/checkpoint.h"
 #include "model/kv_cache.h"
 #include "model/language_model.h"
+#include "model/runtime.h"
 #include "model/tokenizer.h"
 #include "model/vlm.h"
 #include "sim/core/input_error.h"
@@ -89,7 +90,7 @@ EsocialnavModel::~EsocialnavModel() = default;
 
 std::unique_ptr<EsocialnavModel> EsocialnavModel::load(const std::string& dir,
                                                        const EsocialnavLoadOptions& options) {
-  if (options.threads > 0) at::set_num_threads(options.threads);
+  configure_cpu_runtime(options.threads);
   const CheckpointLayout layout = find_checkpoint(dir);
   if (layout.tokenizer.empty())
     throw InputError({dir, 0, 0}, "no tokenizer (tokenizer.json or tokenizer.model) in the folder");

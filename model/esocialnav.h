@@ -8,7 +8,7 @@
 // render_segments + tokenize_segments). Inference path: the frame is preprocessed and encoded
 // once per call; the KV cache keeps the longest common token prefix between prompts, so the text
 // before the image (system prompt, "USER: ") is prefilled once per model and each later dialog
-// turn feeds only its new tokens. Runs under inference mode with set_num_threads(threads).
+// turn feeds only its new tokens. Runs under inference mode; see configure_cpu_runtime().
 #include <memory>
 #include <string>
 #include <vector>
@@ -30,7 +30,10 @@ struct AskTimings {
 };
 
 struct EsocialnavLoadOptions {
-  int threads = 2;           // torch intra-op threads (this machine: 2 cores)
+  // torch intra-op threads. 1 by default: on this shared 2-core machine 2 threads made a decision
+  // 10x slower (OpenMP barriers on an oversubscribed CPU; docs/model.md), and sweeps already run
+  // episodes in parallel. BLAS keeps its own threads either way.
+  int threads = 1;
   bool merge_adapter = true; // merge a PEFT adapter found in the folder into the weights
   int drop_first_patch = -1; // -1: as the config says; 0 / 1: override (TinyLLaVA compatibility)
   // Put E-SocialNav's task prompt before the first question (model/chat_template.h), as the

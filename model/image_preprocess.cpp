@@ -75,11 +75,14 @@ sim::Image resample_horizontal(const sim::Image& in, int out_w) {
     std::uint8_t* dst = &out.rgb[static_cast<size_t>(y) * out_w * 3];
     for (int xx = 0; xx < out_w; ++xx) {
       const Taps& t = taps[xx];
-      for (int c = 0; c < 3; ++c) {
-        std::int32_t ss = 1 << (kPrecisionBits - 1);
-        for (size_t x = 0; x < t.w.size(); ++x) ss += row[(t.first + x) * 3 + c] * t.w[x];
-        dst[xx * 3 + c] = clip8(ss);
+      const std::uint8_t* src = row + static_cast<size_t>(t.first) * 3;
+      std::int32_t s0 = 1 << (kPrecisionBits - 1), s1 = s0, s2 = s0;
+      for (size_t x = 0; x < t.w.size(); ++x, src += 3) {
+        s0 += src[0] * t.w[x];
+        s1 += src[1] * t.w[x];
+        s2 += src[2] * t.w[x];
       }
+      dst[xx * 3] = clip8(s0), dst[xx * 3 + 1] = clip8(s1), dst[xx * 3 + 2] = clip8(s2);
     }
   }
   return out;
@@ -92,14 +95,18 @@ sim::Image resample_vertical(const sim::Image& in, int out_h) {
   out.height = out_h;
   out.rgb.resize(static_cast<size_t>(in.width) * out_h * 3);
   const size_t stride = static_cast<size_t>(in.width) * 3;
+  std::vector<std::int32_t> acc(stride);
   for (int yy = 0; yy < out_h; ++yy) {
     const Taps& t = taps[yy];
-    std::uint8_t* dst = &out.rgb[yy * stride];
-    for (size_t i = 0; i < stride; ++i) {
-      std::int32_t ss = 1 << (kPrecisionBits - 1);
-      for (size_t y = 0; y < t.w.size(); ++y) ss += in.rgb[(t.first + y) * stride + i] * t.w[y];
-      dst[i] = clip8(ss);
+    std::fill(acc.begin(), acc.end(), 1 << (kPrecisionBits - 1));
+    // Row by row, so the inner loop runs over contiguous bytes (same sums, same order per pixel).
+    for (size_t y = 0; y < t.w.size(); ++y) {
+      const std::uint8_t* src = &in.rgb[(t.first + y) * stride];
+      const std::int32_t w = t.w[y];
+      for (size_t i = 0; i < stride; ++i) acc[i] += src[i] * w;
     }
+    std::uint8_t* dst = &out.rgb[yy * stride];
+    for (size_t i = 0; i < stride; ++i) dst[i] = clip8(acc[i]);
   }
   return out;
 }
@@ -120,10 +127,10 @@ sim::Image resize_bicubic(const sim::Image& image, int width, int height) {
   if (image.empty() || width <= 0 || height <= 0)
     throw std::invalid_argument("resize_bicubic: empty image or non-positive size");
   // PIL: the horizontal pass first, then the vertical one; each only when the size changes.
-  sim::Image out = image;
-  if (width != image.width) out = resample_horizontal(out, width);
-  if (height != image.height) out = resample_vertical(out, height);
-  return out;
+  if (width == image.width && height == image.height) return image;
+  if (width == image.width) return resample_vertical(image, height);
+  sim::Image out = resample_horizontal(image, width);
+  return height == image.height ? out : resample_vertical(out, height);
 }
 
 sim::Image center_crop(const sim::Image& image, int width, int height) {

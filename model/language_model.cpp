@@ -124,7 +124,15 @@ at::Tensor LanguageModel::forward(const at::Tensor& embeds, const at::Tensor& po
 }
 
 at::Tensor LanguageModel::logits(const at::Tensor& hidden) const {
-  return at::linear(hidden, config_.tie_word_embeddings ? embed_ : lm_head_weight_, lm_head_bias_);
+  const at::Tensor& w = config_.tie_word_embeddings ? embed_ : lm_head_weight_;
+  if (hidden.numel() == w.size(1)) {  // one position: gemv (see Linear::forward)
+    at::Tensor flat = hidden.reshape({-1});
+    at::Tensor y = lm_head_bias_.defined() ? at::addmv(lm_head_bias_, w, flat) : at::mv(w, flat);
+    std::vector<int64_t> shape = hidden.sizes().vec();
+    shape.back() = w.size(0);
+    return y.view(shape);
+  }
+  return at::linear(hidden, w, lm_head_bias_);
 }
 
 KvCache LanguageModel::make_cache(int64_t batch, int64_t capacity) const {

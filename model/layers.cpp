@@ -23,11 +23,13 @@ Activation parse_activation(const std::string& name, const std::string& where) {
 at::Tensor activate(const at::Tensor& x, Activation act) {
   switch (act) {
     case Activation::kGelu: return at::gelu(x);
-    case Activation::kGeluTanh: return at::gelu(x, "tanh");
+    case Activation::kGeluTanh:  // torch gelu(approximate="tanh"): the same function as gelu_new
     case Activation::kGeluNew: {
-      // HF NewGELUActivation, term by term.
-      const double k = std::sqrt(2.0 / M_PI);
-      return 0.5 * x * (1.0 + at::tanh(k * (x + 0.044715 * at::pow(x, 3.0))));
+      // HF NewGELUActivation 0.5 x (1 + tanh(k (x + 0.044715 x^3))), written as the identical
+      // x * sigmoid(2k x (1 + 0.044715 x^2)): this libtorch's tanh (and tanh-GELU) kernels are
+      // ~4x slower than its sigmoid.
+      const double k2 = 2.0 * std::sqrt(2.0 / M_PI);
+      return x * at::sigmoid(x * (x * x * (k2 * 0.044715) + k2));
     }
     case Activation::kQuickGelu: return x * at::sigmoid(1.702 * x);
     case Activation::kSilu: return at::silu(x);

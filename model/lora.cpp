@@ -61,7 +61,18 @@ Linear::Linear(int64_t in_features, int64_t out_features, bool bias) {
 }
 
 at::Tensor Linear::forward(const at::Tensor& x) const {
-  at::Tensor y = at::linear(x, weight_, bias_);
+  at::Tensor y;
+  if (x.numel() == weight_.size(1) && x.dim() >= 1) {
+    // One row (a decode step): BLAS gemv streams W at memory bandwidth; gemm with m = 1 ran 3x
+    // slower here (Phi-2 MLP: 4.6 vs 15 ms per call).
+    at::Tensor flat = x.reshape({-1});
+    y = bias_.defined() ? at::addmv(bias_, weight_, flat) : at::mv(weight_, flat);
+    std::vector<int64_t> shape = x.sizes().vec();
+    shape.back() = weight_.size(0);
+    y = y.view(shape);
+  } else {
+    y = at::linear(x, weight_, bias_);
+  }
   if (lora_a_.defined() && !merged_) {
     at::Tensor h = dropout_ > 0 && is_training() ? at::dropout(x, dropout_, true) : x;
     y = y + at::linear(at::linear(h, lora_a_), lora_b_) * scaling_;

@@ -4,10 +4,13 @@
 #include <ATen/Parallel.h>
 #include <c10/core/InferenceMode.h>
 #include <sys/resource.h>
+#include <time.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cstring>
+#include <filesystem>
+#include <unistd.h>
 #include <stdexcept>
 #include <vector>
 
@@ -16,12 +19,22 @@
 #include "model/generate.h"
 #include "model/kv_cache.h"
 #include "model/language_model.h"
+#include "model/runtime.h"
+#include "model/tokenizer_trainer.h"
+#include "model/vlm.h"
 #include "sim/core/rng.h"
 
 namespace socnav::model {
 namespace {
 
 using Clock = std::chrono::steady_clock;
+
+// Process CPU time (all threads), to tell the model's own cost from waiting on a loaded machine.
+double cpu_ms() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return ts.tv_sec * 1e3 + ts.tv_nsec * 1e-6;
+}
 
 double ms_since(Clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
@@ -70,13 +83,16 @@ nlohmann::json bench_checkpoint(const ModelBenchOptions& o) {
       o.dialog ? kFiveQuestions : std::vector<std::string>{o.question};
   GenerationOptions gen;
   gen.max_new_tokens = o.max_new_tokens;
-  std::vector<double> image_ms, prefill_ms, per_token_ms, total_ms, tokens;
+  std::vector<double> image_ms, prefill_ms, per_token_ms, total_ms, tokens, cpu;
   std::string answer, status;
   for (int run = -1; run < o.runs; ++run) {  // run -1: warm-up (fills the prefix cache)
     AskTimings t;
+    const double c0 = cpu_ms();
     answer = model->ask(frame, questions, gen, &t);
+    const double c1 = cpu_ms();
     status = t.status;
     if (run < 0) continue;
+    cpu.push_back(c1 - c0);
     image_ms.push_back(t.image_ms);
     prefill_ms.push_back(t.prefill_ms);
     if (t.generated_tokens > 1) per_token_ms.push_back(t.decode_ms / (t.generated_tokens - 1));
@@ -95,6 +111,7 @@ nlohmann::json bench_checkpoint(const ModelBenchOptions& o) {
                       {"prefill_ms", summary(prefill_ms)},
                       {"per_token_ms", summary(per_token_ms)},
                       {"decision_ms", summary(total_ms)},
+                      {"decision_cpu_ms", summary(cpu)},
                       {"generated_tokens", summary(tokens)},
                       {"status", status},
                       {"answer", answer}};
@@ -104,16 +121,23 @@ nlohmann::json bench_checkpoint(const ModelBenchOptions& o) {
 
 nlohmann::json bench_phi2_random(const ModelBenchOptions& o) {
   c10::InferenceMode inference;
-  if (o.threads > 0) at::set_num_threads(o.threads);
+  configure_cpu_runtime(o.threads);
   LmConfig c = lm_preset("phi2");
   if (o.layers > 0) c.num_layers = o.layers;
   const auto t_init = Clock::now();
   LanguageModel lm(c);
-  // Random weights, cheaply (uniform fill; the values only need to be finite and varied).
+  // Random weights, cheaply: one seeded block of uniform values tiled over every parameter (the
+  // values only need to be finite and varied; drawing 2.7 billion numbers took minutes).
   int64_t params = 0, streamed = 0;
+  const int64_t block = int64_t{1} << 20;
+  at::Tensor noise = at::empty({block}).uniform_(-0.02, 0.02, at::detail::createCPUGenerator(1));
   for (auto& item : lm.named_parameters()) {
     at::Tensor& p = item.value();
-    p.uniform_(-0.02, 0.02, at::detail::createCPUGenerator(sim::derive_seed(1, item.key())));
+    at::Tensor flat = p.view({-1});
+    for (int64_t at_ = 0; at_ < flat.numel(); at_ += block) {
+      const int64_t n = std::min(block, flat.numel() - at_);
+      flat.narrow(0, at_, n).copy_(noise.narrow(0, (at_ / block * 7919) % (block - n + 1), n));
+    }
     params += p.numel();
     // A decode step reads every weight once, except the embedding table (one row).
     if (item.key() != "model.embed_tokens.weight") streamed += p.numel();
@@ -123,9 +147,10 @@ nlohmann::json bench_phi2_random(const ModelBenchOptions& o) {
                                at::detail::createCPUGenerator(2), at::kLong);
   GenerationOptions gen;
   gen.max_new_tokens = o.random_new_tokens;
-  std::vector<double> prefill_ms, per_token_ms, total_ms;
+  std::vector<double> prefill_ms, per_token_ms, total_ms, cpu;
   for (int run = -1; run < o.runs; ++run) {
     const auto t0 = Clock::now();
+    const double c0 = cpu_ms();
     KvCache cache = lm.make_cache(1, o.random_prompt_tokens + o.random_new_tokens);
     GenerationStats stats;
     generate(lm, lm.embed(ids), {}, cache, gen, /*eos=*/-1, &stats);
@@ -133,6 +158,7 @@ nlohmann::json bench_phi2_random(const ModelBenchOptions& o) {
     prefill_ms.push_back(stats.prefill_ms);
     per_token_ms.push_back(stats.per_token_ms());
     total_ms.push_back(ms_since(t0));
+    cpu.push_back(cpu_ms() - c0);
   }
   nlohmann::json per_token = summary(per_token_ms);
   const double tokens_per_s = 1000.0 / per_token["median"].get<double>();
@@ -150,9 +176,42 @@ nlohmann::json bench_phi2_random(const ModelBenchOptions& o) {
           {"prefill_ms", summary(prefill_ms)},
           {"per_token_ms", per_token},
           {"generation_ms", summary(total_ms)},
+          {"generation_cpu_ms", summary(cpu)},
           {"tokens_per_s", tokens_per_s},
           {"prefill_gflops", 2.0 * streamed * o.random_prompt_tokens / 1e9 /
                                  (summary(prefill_ms)["median"].get<double>() / 1000.0)}};
+}
+
+// The embedded model's architecture with random weights and a small BPE tokenizer, saved to a
+// temporary folder and benchmarked exactly like a checkpoint (random weights never say eos, so
+// each answer is random_new_tokens long: set it to a typical answer's length).
+nlohmann::json bench_tiny_random(const ModelBenchOptions& o) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / ("socnav_bench_model_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  {
+    BpeTrainOptions bo;
+    bo.vocab_size = 768;
+    bo.min_frequency = 1;
+    auto tok = train_bpe({"A chat between a curious user and an artificial intelligence assistant.",
+                          "The robot should continue moving forward at a moderate speed.",
+                          "What should the robot do? What do you perceive from the image?"},
+                         bo);
+    VlmConfig c = vlm_preset("esocialnav-tiny");
+    c.lm.eos_token_id = c.lm.bos_token_id = c.lm.pad_token_id = tok->eos_id;
+    Vlm vlm(c, 1);
+    vlm.save_checkpoint(dir.string());
+    tok->save((dir / "tokenizer.json").string());
+  }
+  ModelBenchOptions run = o;
+  run.model_dir = dir.string();
+  run.max_new_tokens = o.random_new_tokens;
+  nlohmann::json j = bench_checkpoint(run);
+  fs::remove_all(dir);
+  j["model"] = nullptr;
+  j["config"] = "esocialnav-tiny-random";
+  j.erase("answer");
+  return j;
 }
 
 }  // namespace
@@ -177,10 +236,16 @@ double peak_rss_mb() {
 
 nlohmann::json run_model_bench(const ModelBenchOptions& o) {
   if (o.runs < 1) throw std::invalid_argument("bench model: --runs must be >= 1");
-  if (o.model_dir.empty() && o.config != "phi2-random")
+  nlohmann::json j;
+  if (!o.model_dir.empty())
+    j = bench_checkpoint(o);
+  else if (o.config == "phi2-random")
+    j = bench_phi2_random(o);
+  else if (o.config == "esocialnav-tiny-random")
+    j = bench_tiny_random(o);
+  else
     throw std::invalid_argument("bench model: unknown --config '" + o.config +
-                                "' (known: phi2-random), or pass --model DIR");
-  nlohmann::json j = o.model_dir.empty() ? bench_phi2_random(o) : bench_checkpoint(o);
+                                "' (known: phi2-random, esocialnav-tiny-random), or pass --model DIR");
   j["peak_rss_mb"] = peak_rss_mb();  // before the bandwidth probe's buffers
   const double bandwidth = measure_memcpy_bandwidth_gbs();
   j["memcpy_bandwidth_gbs"] = bandwidth;

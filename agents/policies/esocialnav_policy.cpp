@@ -47,7 +47,7 @@ class EsocialnavPolicy : public Policy {
     budget_s_ = p.number("budget_s", 0.0, 0.0, 3600.0);
 
     model::EsocialnavLoadOptions load;
-    load.threads = static_cast<int>(p.integer("threads", 2, 1, 64));
+    load.threads = static_cast<int>(p.integer("threads", 1, 1, 64));
     load.task_system_prompt = p.boolean("task_prompt", false);
     std::string dir = !options.model_dir.empty() ? options.model_dir
                       : p.has("model")           ? p.string("model", "")

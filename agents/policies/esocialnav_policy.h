@@ -13,7 +13,7 @@
 //   question: TEXT        the action question (default "What should the robot do?")
 //   max_new_tokens: 128   budget_s: 0 (no deadline; else a wall-clock budget per decision)
 //   temperature: 0        top_p: 1   (sampling is seeded from the episode seed)
-//   threads: 2            task_prompt: false (prepend the paper's task system prompt)
+//   threads: 1            task_prompt: false (prepend the paper's task system prompt)
 #include <memory>
 
 #include "agents/policies/policy.h"

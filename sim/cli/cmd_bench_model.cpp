@@ -22,7 +22,7 @@ BenchRegistrar reg("model", [](CLI::App& app) -> std::function<int()> {
   auto* cmd = app.add_subcommand("model", "Model answer latency: encode, prefill, per token (JSON)");
   auto* model = cmd->add_option("--model", args->options.model_dir,
                                 "Checkpoint folder (default: the embedded model)");
-  cmd->add_option("--config", args->options.config, "Synthetic configuration instead: phi2-random")
+  cmd->add_option("--config", args->options.config, "Random weights instead: phi2-random, esocialnav-tiny-random")
       ->excludes(model);
   cmd->add_option("--layers", args->options.layers, "phi2-random: decoder layers (default 32)")
       ->check(CLI::Range(1, 32));
@@ -34,7 +34,7 @@ BenchRegistrar reg("model", [](CLI::App& app) -> std::function<int()> {
       ->capture_default_str()->check(CLI::Range(1, 4096));
   cmd->add_option("--prompt-tokens", args->options.random_prompt_tokens, "phi2-random: prompt length")
       ->capture_default_str()->check(CLI::Range(1, 2048));
-  cmd->add_option("--new-tokens", args->options.random_new_tokens, "phi2-random: tokens per run")
+  cmd->add_option("--new-tokens", args->options.random_new_tokens, "random configs: tokens per answer")
       ->capture_default_str()->check(CLI::Range(2, 2048));
   cmd->add_option("--question", args->options.question, "Checkpoint: the question asked")
       ->capture_default_str();
