@@ -17,6 +17,7 @@
 #include "model/vlm.h"
 #include "scenarios/scenario.h"
 #include "sim/episode.h"
+#include "sim/episode_output.h"
 
 namespace socnav {
 namespace {
@@ -190,6 +191,37 @@ TEST(OpenAiPolicy, WholeEpisodeDecidesOverHttp) {
     EXPECT_EQ(d.text, "The robot should turn right at a slow speed.");
   }
   EXPECT_GE(server.requests_served(), static_cast<long>(r.log.decisions.size()));
+  server.stop();
+}
+
+// The embedded model over HTTP drives the same episode, byte for byte, as the in-process
+// esocialnav policy (greedy both ways; the frames here are a deterministic function of time).
+TEST(OpenAiPolicy, SameEpisodeAsTheEmbeddedModelInProcess) {
+  auto net = model::EsocialnavModel::load(model::default_model_dir());
+  model::ServerOptions so;
+  so.port = 0;
+  model::ChatServer server(so, model::esocialnav_answerer(*net));
+  server.start();
+  scenarios::Scenario scenario = scenarios::load_scenario_text(kScenario, "api_policy_test.yaml");
+  auto render = [](const sim::Snapshot& snap, const scenarios::Scenario&) {
+    return frame(64, 48, static_cast<int>(snap.t * 2) % 2 == 0);
+  };
+  sim::RunOptions over_http;
+  over_http.policy = "openai-compatible";
+  over_http.endpoint = server.url();
+  over_http.max_time = 1.6;
+  over_http.render_frame = render;
+  sim::RunOptions in_process = over_http;
+  in_process.policy = "esocialnav";
+  sim::EpisodeResult a = sim::run_episode(scenario, over_http);
+  sim::EpisodeResult b = sim::run_episode(scenario, in_process);
+  ASSERT_EQ(a.log.decisions.size(), b.log.decisions.size());
+  ASSERT_GE(a.log.decisions.size(), 3u);
+  for (size_t i = 0; i < a.log.decisions.size(); ++i) {
+    EXPECT_EQ(a.log.decisions[i].status, "ok") << a.log.decisions[i].status;
+    EXPECT_EQ(a.log.decisions[i].text, b.log.decisions[i].text) << i;
+  }
+  EXPECT_EQ(sim::trajectory_csv(a.log), sim::trajectory_csv(b.log));
   server.stop();
 }
 
