@@ -7,6 +7,7 @@
 #include <cmath>
 #include <numeric>
 #include <set>
+#include <stdexcept>
 
 #include "model/kv_cache.h"
 #include "model/language_model.h"
@@ -64,6 +65,8 @@ std::vector<GenerationResult> generate(const LanguageModel& lm, const at::Tensor
                                        GenerationStats* stats) {
   c10::InferenceMode inference;
   const auto t0 = std::chrono::steady_clock::now();
+  if (embeds.dim() != 3 || embeds.size(1) == 0 || cache.batch() != embeds.size(0))
+    throw std::invalid_argument("generate: prompt embeddings must be (B, T > 0, C) with a cache of B rows");
   const int64_t b = embeds.size(0), t = embeds.size(1), past = cache.length();
   const auto long_opts = at::TensorOptions().dtype(at::kLong);
   const auto bool_opts = at::TensorOptions().dtype(at::kBool);

@@ -1,6 +1,7 @@
 #include "agents/policies/esocialnav_policy.h"
 
 #include <chrono>
+#include <filesystem>
 
 #include "model/esocialnav.h"
 #include "sim/core/input_error.h"
@@ -49,9 +50,16 @@ class EsocialnavPolicy : public Policy {
     model::EsocialnavLoadOptions load;
     load.threads = static_cast<int>(p.integer("threads", 1, 1, 64));
     load.task_system_prompt = p.boolean("task_prompt", false);
-    std::string dir = !options.model_dir.empty() ? options.model_dir
-                      : p.has("model")           ? p.string("model", "")
-                                                 : model::default_model_dir();
+    std::string dir = options.model_dir;
+    if (dir.empty() && p.has("model")) {
+      // A relative `model:` is relative to the scenario file that names it.
+      const scenarios::Value& m = *p.find("model");
+      std::filesystem::path path(m.as_string());
+      if (path.is_relative() && !m.where.file.empty())
+        path = std::filesystem::path(m.where.file).parent_path() / path;
+      dir = path.string();
+    }
+    if (dir.empty()) dir = model::default_model_dir();
     try {
       model_ = model::EsocialnavModel::load(dir, load);
     } catch (const InputError& e) {

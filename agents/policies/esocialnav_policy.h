@@ -7,8 +7,8 @@
 // image_ms, prefill_ms, decode_ms, total_ms, prompt_tokens and generated_tokens (diagnostic).
 //
 // Policy block keys (scenario YAML, `policy: {name: esocialnav, ...}`):
-//   model: DIR            checkpoint folder (--model on the command line wins; default: the
-//                         embedded model, model::default_model_dir())
+//   model: DIR            checkpoint folder, relative to the scenario file (--model on the
+//                         command line wins; default: the embedded model, default_model_dir())
 //   dialog: false|true|[questions...]  true = the five SNEI questions in order
 //   question: TEXT        the action question (default "What should the robot do?")
 //   max_new_tokens: 128   budget_s: 0 (no deadline; else a wall-clock budget per decision)
