@@ -276,6 +276,37 @@ TEST(Vlm, SaveCheckpointRoundTripsF32ExactlyAndF16Closely) {
   expect_close(Vlm::load(dir16.string())->forward(batch).logits, expected, 5e-2);
 }
 
+TEST(Vlm, LoadsTheSubFolderLayout) {
+  // TinyLLaVA Factory's training output: each part in its own folder with relative names.
+  Vlm vlm(vlm_preset("tiny"), 19);
+  at::NoGradGuard g;
+  fs::path dir = temp_dir("subfolders");
+  struct Part {
+    const char* folder;
+    const char* prefix;
+    std::vector<std::pair<std::string, at::Tensor>> tensors;
+  };
+  Part parts[] = {{"language_model", "language_model.", {}},
+                  {"vision_tower", "vision_tower._vision_tower.", {}},
+                  {"connector", "connector.", {}}};
+  for (const auto& item : vlm.named_parameters())
+    for (auto& part : parts)
+      if (item.key().rfind(part.prefix, 0) == 0)
+        part.tensors.emplace_back(item.key().substr(std::string(part.prefix).size()), item.value());
+  for (auto& part : parts) {
+    fs::create_directories(dir / part.folder);
+    save_safetensors((dir / part.folder / "model.safetensors").string(), part.tensors);
+  }
+  json top = to_json(vlm.config());
+  std::ofstream(dir / "language_model" / "config.json") << top["text_config"].dump();
+  std::ofstream(dir / "vision_tower" / "config.json") << top["vision_config"].dump();
+  top.erase("text_config");
+  top.erase("vision_config");  // the parts' own configs must be used
+  std::ofstream(dir / "config.json") << top.dump();
+  VlmBatch batch = tiny_batch(vlm);
+  EXPECT_TRUE(Vlm::load(dir.string())->forward(batch).logits.equal(vlm.forward(batch).logits));
+}
+
 TEST(Vlm, BrokenCheckpointsNameTheTensor) {
   auto message = [](const fs::path& dir) {
     try {
