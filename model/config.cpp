@@ -33,10 +33,10 @@ T get(const json& j, const char* key, T fallback, const std::string& where) {
     return it->get<T>();
   } catch (const std::exception&) {
     fail(where, std::string("key \"") + key + "\": expected " +
-                    (std::is_same_v<T, bool>          ? "a boolean"
-                     : std::is_integral_v<T>          ? "an integer"
-                     : std::is_floating_point_v<T>    ? "a number"
-                                                      : "a string") +
+                    (std::is_same_v<T, bool>       ? "a boolean"
+                     : std::is_integral_v<T>       ? "an integer"
+                     : std::is_floating_point_v<T> ? "a number"
+                                                   : "a string") +
                     ", got " + it->dump());
   }
 }
@@ -51,8 +51,8 @@ int get_token_id(const json& j, const char* key, int fallback, const std::string
 }
 
 void require_positive(int value, const char* key, const std::string& where) {
-  if (value <= 0) fail(where, std::string("key \"") + key + "\": expected > 0, got " +
-                                  std::to_string(value));
+  if (value <= 0)
+    fail(where, std::string("key \"") + key + "\": expected > 0, got " + std::to_string(value));
 }
 
 const std::array<float, 3> kClipMean{0.48145466f, 0.4578275f, 0.40821073f};
@@ -83,18 +83,24 @@ std::array<float, 3> get_triplet(const json& j, const char* key, std::array<floa
 
 const char* to_string(VisionArch arch) {
   switch (arch) {
-    case VisionArch::kSiglip: return "siglip_vision_model";
-    case VisionArch::kClip: return "clip_vision_model";
-    case VisionArch::kDinov2: return "dinov2";
+    case VisionArch::kSiglip:
+      return "siglip_vision_model";
+    case VisionArch::kClip:
+      return "clip_vision_model";
+    case VisionArch::kDinov2:
+      return "dinov2";
   }
   return "?";
 }
 
 const char* to_string(LmArch arch) {
   switch (arch) {
-    case LmArch::kPhi: return "phi";
-    case LmArch::kLlama: return "llama";
-    case LmArch::kStableLm: return "stablelm";
+    case LmArch::kPhi:
+      return "phi";
+    case LmArch::kLlama:
+      return "llama";
+    case LmArch::kStableLm:
+      return "stablelm";
   }
   return "?";
 }
@@ -164,14 +170,10 @@ VisionConfig parse_vision_config(const json& j_in, const std::string& where) {
 }
 
 json to_json(const VisionConfig& c) {
-  json j = {{"model_type", to_string(c.arch)},
-            {"hidden_size", c.hidden_size},
-            {"num_hidden_layers", c.num_layers},
-            {"num_attention_heads", c.num_heads},
-            {"num_channels", c.num_channels},
-            {"image_size", c.image_size},
-            {"patch_size", c.patch_size},
-            {"layer_norm_eps", c.layer_norm_eps},
+  json j = {{"model_type", to_string(c.arch)},   {"hidden_size", c.hidden_size},
+            {"num_hidden_layers", c.num_layers}, {"num_attention_heads", c.num_heads},
+            {"num_channels", c.num_channels},    {"image_size", c.image_size},
+            {"patch_size", c.patch_size},        {"layer_norm_eps", c.layer_norm_eps},
             {"hidden_act", c.hidden_act}};
   if (c.arch == VisionArch::kDinov2) {
     j["mlp_ratio"] = static_cast<double>(c.intermediate_size) / c.hidden_size;
@@ -336,10 +338,9 @@ LmConfig parse_lm_config(const json& j, const std::string& where) {
     c.num_heads = 32;
     c.hidden_act = "silu";
     c.max_position_embeddings = 4096;
-    c.partial_rotary_factor = get<double>(j, "partial_rotary_factor",
-                                          get<double>(j, "rope_pct", 0.25, where), where);
-    c.norm_eps =
-        get<double>(j, "layer_norm_eps", get<double>(j, "norm_eps", 1e-5, where), where);
+    c.partial_rotary_factor =
+        get<double>(j, "partial_rotary_factor", get<double>(j, "rope_pct", 0.25, where), where);
+    c.norm_eps = get<double>(j, "layer_norm_eps", get<double>(j, "norm_eps", 1e-5, where), where);
     c.qkv_bias = get<bool>(j, "use_qkv_bias", false, where);
     c.o_bias = c.mlp_bias = c.lm_head_bias = false;
     c.parallel_residual = get<bool>(j, "use_parallel_residual", false, where);
@@ -524,10 +525,9 @@ VlmConfig parse_vlm_config(const json& j, const std::string& where, const json* 
   // TinyLLaVA names first, LLaVA (mm_*) names as fallback.
   std::string projector = get<std::string>(
       j, "connector_type", get<std::string>(j, "mm_projector_type", "mlp2x_gelu", where), where);
-  c.projector =
-      parse_projector_type(projector, c.vision.hidden_size, c.lm.hidden_size, where);
-  c.vision_feature_layer = get<int>(
-      j, "vision_feature_layer", get<int>(j, "mm_vision_select_layer", -2, where), where);
+  c.projector = parse_projector_type(projector, c.vision.hidden_size, c.lm.hidden_size, where);
+  c.vision_feature_layer =
+      get<int>(j, "vision_feature_layer", get<int>(j, "mm_vision_select_layer", -2, where), where);
   c.vision_feature_select_strategy =
       get<std::string>(j, "vision_feature_select_strategy",
                        get<std::string>(j, "mm_vision_select_feature", "patch", where), where);
@@ -538,8 +538,8 @@ VlmConfig parse_vlm_config(const json& j, const std::string& where, const json* 
     fail(where, "image_aspect_ratio \"" + aspect + "\" is not supported (known: square, pad)");
   c.processor.pad_to_square = aspect == "pad";
   c.chat_template = get<std::string>(j, "conv_version", c.chat_template, where);
-  c.model_max_length = get<int>(j, "tokenizer_model_max_length", c.lm.max_position_embeddings,
-                                where);
+  c.model_max_length =
+      get<int>(j, "tokenizer_model_max_length", c.lm.max_position_embeddings, where);
   if (j.contains("pad_token_id") && !j["pad_token_id"].is_null() && c.lm.pad_token_id < 0)
     c.lm.pad_token_id = get_token_id(j, "pad_token_id", -1, where);
   c.validate(where);

@@ -5,9 +5,8 @@
 // config.json and a minimal hand-written one both parse; a key of the wrong type, an unknown
 // model_type or an unsupported feature throws InputError naming the file and key. Torch-free.
 #include <array>
-#include <string>
-
 #include <nlohmann/json_fwd.hpp>
+#include <string>
 
 namespace socnav::model {
 
@@ -27,11 +26,11 @@ struct VisionConfig {
   int patch_size = 16;   // px
   double layer_norm_eps = 1e-6;
   std::string hidden_act = "gelu_pytorch_tanh";
-  bool qkv_bias = true;          // DINOv2 only may turn it off
-  double layerscale_value = 1;   // DINOv2 initial layer scale (random init only)
+  bool qkv_bias = true;         // DINOv2 only may turn it off
+  double layerscale_value = 1;  // DINOv2 initial layer scale (random init only)
 
   bool has_cls() const { return arch != VisionArch::kSiglip; }
-  int grid() const { return image_size / patch_size; }   // patches per side (floored)
+  int grid() const { return image_size / patch_size; }  // patches per side (floored)
   int num_patches() const { return grid() * grid(); }
   int num_positions() const { return num_patches() + (has_cls() ? 1 : 0); }
   int head_dim() const { return hidden_size / num_heads; }
@@ -50,7 +49,7 @@ struct ImageProcessorConfig {
   int shortest_edge = 224;        // kShortestEdge target, then centre crop
   bool center_crop = false;
   int crop_height = 224, crop_width = 224;
-  bool pad_to_square = false;     // TinyLLaVA image_aspect_ratio "pad": fill with the mean colour
+  bool pad_to_square = false;  // TinyLLaVA image_aspect_ratio "pad": fill with the mean colour
   double rescale_factor = 1.0 / 255.0;
   std::array<float, 3> mean{0.5f, 0.5f, 0.5f};
   std::array<float, 3> std{0.5f, 0.5f, 0.5f};
@@ -84,10 +83,10 @@ struct LmConfig {
   double partial_rotary_factor = 1;  // share of each head's dims that rotate (Phi-2 0.4)
   double norm_eps = 1e-5;
   std::string hidden_act = "gelu_new";
-  bool qkv_bias = true;       // q/k/v projections have a bias
-  bool o_bias = true;         // output projection (Phi "dense") has a bias
-  bool mlp_bias = true;       // MLP projections have a bias
-  bool lm_head_bias = true;   // Phi only
+  bool qkv_bias = true;      // q/k/v projections have a bias
+  bool o_bias = true;        // output projection (Phi "dense") has a bias
+  bool mlp_bias = true;      // MLP projections have a bias
+  bool lm_head_bias = true;  // Phi only
   bool tie_word_embeddings = false;
   bool parallel_residual = true;  // Phi: x + attn(ln(x)) + mlp(ln(x)) with one shared norm
   double resid_dropout = 0;       // Phi resid_pdrop, training mode only
@@ -95,7 +94,7 @@ struct LmConfig {
 
   bool rms_norm() const { return arch == LmArch::kLlama; }
   bool gated_mlp() const { return arch != LmArch::kPhi; }  // SwiGLU: down(act(gate) * up)
-  int rotary_dim() const;  // even number of rotated dims per head
+  int rotary_dim() const;                                  // even number of rotated dims per head
   int kv_groups() const { return num_heads / num_kv_heads; }
 };
 
@@ -127,7 +126,7 @@ struct VlmConfig {
   // slices off a real patch; a compatibility flag only).
   std::string vision_feature_select_strategy = "patch";
   bool drop_first_patch = false;
-  int image_token_index = -200;   // placeholder id in input_ids (TinyLLaVA IMAGE_TOKEN_INDEX)
+  int image_token_index = -200;       // placeholder id in input_ids (TinyLLaVA IMAGE_TOKEN_INDEX)
   std::string chat_template = "phi";  // conv_version
   int model_max_length = 2048;
 

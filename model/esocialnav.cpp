@@ -1,8 +1,6 @@
 #include "model/esocialnav.h"
 
-#include <ATen/Parallel.h>
 #include <c10/core/InferenceMode.h>
-#include <unistd.h>
 
 #include <chrono>
 #include <cstdlib>
@@ -65,7 +63,8 @@ struct EsocialnavModel::Impl {
   std::vector<int64_t> cached;
 
   // Embeddings (1, T, C) of expanded[from:], image slots taken from image_tokens (N, C).
-  at::Tensor embed(const std::vector<int64_t>& expanded, size_t from, const at::Tensor& image_tokens) const {
+  at::Tensor embed(const std::vector<int64_t>& expanded, size_t from,
+                   const at::Tensor& image_tokens) const {
     std::vector<at::Tensor> parts;
     size_t i = from;
     while (i < expanded.size()) {
@@ -73,7 +72,8 @@ struct EsocialnavModel::Impl {
       const bool slot = is_slot(expanded[i]);
       while (j < expanded.size() && is_slot(expanded[j]) == slot) ++j;
       if (slot) {
-        parts.push_back(image_tokens.narrow(0, expanded[i] - kImageSlot, static_cast<int64_t>(j - i)));
+        parts.push_back(
+            image_tokens.narrow(0, expanded[i] - kImageSlot, static_cast<int64_t>(j - i)));
       } else {
         std::vector<int64_t> ids(expanded.begin() + i, expanded.begin() + j);
         parts.push_back(vlm->language_model().embed(
@@ -107,7 +107,8 @@ std::unique_ptr<EsocialnavModel> EsocialnavModel::load(const std::string& dir,
   if (static_cast<int>(tok.vocab_size()) > lm_vocab)
     throw InputError({layout.tokenizer, 0, 0},
                      "tokenizer has " + std::to_string(tok.vocab_size()) +
-                         " tokens but the language model's vocabulary is " + std::to_string(lm_vocab));
+                         " tokens but the language model's vocabulary is " +
+                         std::to_string(lm_vocab));
   m->impl_->eos_id = tok.eos_id >= 0 ? tok.eos_id : m->impl_->vlm->eos_id();
   try {
     m->impl_->chat = chat_template(m->impl_->vlm->config().chat_template);
@@ -136,7 +137,8 @@ std::vector<std::string> EsocialnavModel::ask_dialog(const sim::Image& image,
   AskTimings t;
   const auto t0 = std::chrono::steady_clock::now();
 
-  at::Tensor image_tokens = m.vlm->encode_images(m.vlm->pixel_values(image).unsqueeze(0));  // (1, N, C)
+  at::Tensor image_tokens =
+      m.vlm->encode_images(m.vlm->pixel_values(image).unsqueeze(0));  // (1, N, C)
   t.image_ms = ms_since(t0);
 
   // The image is new: keep only the cached text before the previous image.
@@ -148,43 +150,54 @@ std::vector<std::string> EsocialnavModel::ask_dialog(const sim::Image& image,
 
   std::vector<std::string> answers;
   std::vector<ChatTurn> dialog;
-  for (size_t turn = 0; turn < questions.size(); ++turn) {
-    if (turn > 0) dialog.back().answer = answers.back(), dialog.back().answered = true;
-    dialog.push_back({turn == 0 ? std::string(kImagePlaceholder) + "\n" + questions[turn]
-                                : questions[turn],
-                      "", false});
-    // Tokenised exactly as training tokenises (model/chat_template.h), then expanded: the
-    // placeholder becomes the N image token slots.
-    TokenizedPrompt prompt = tokenize_segments(*m.tokenizer, render_segments(m.chat, dialog, m.prompt_options),
-                                               config.image_token_index);
-    std::vector<int64_t> expanded;
-    for (int id : prompt.ids) {
-      if (id != config.image_token_index) {
-        expanded.push_back(id);
-        continue;
+  try {
+    for (size_t turn = 0; turn < questions.size(); ++turn) {
+      if (turn > 0) dialog.back().answer = answers.back(), dialog.back().answered = true;
+      dialog.push_back(
+          {turn == 0 ? std::string(kImagePlaceholder) + "\n" + questions[turn] : questions[turn],
+           "", false});
+      // Tokenised exactly as training tokenises (model/chat_template.h), then expanded: the
+      // placeholder becomes the N image token slots.
+      TokenizedPrompt prompt =
+          tokenize_segments(*m.tokenizer, render_segments(m.chat, dialog, m.prompt_options),
+                            config.image_token_index);
+      std::vector<int64_t> expanded;
+      for (int id : prompt.ids) {
+        if (id != config.image_token_index) {
+          expanded.push_back(id);
+          continue;
+        }
+        for (int64_t i = 0; i < image_tokens.size(1); ++i) expanded.push_back(kImageSlot + i);
       }
-      for (int64_t i = 0; i < image_tokens.size(1); ++i) expanded.push_back(kImageSlot + i);
+      size_t common = 0;
+      while (common < m.cached.size() && common < expanded.size() &&
+             m.cached[common] == expanded[common])
+        ++common;
+      if (common == expanded.size())
+        --common;  // feed at least one token: generation needs its logits
+      m.cache->truncate(static_cast<int64_t>(common));
+      m.cached.resize(common);
+      at::Tensor embeds = m.embed(expanded, common, image_tokens[0]);
+      const int64_t before = m.cache->length();
+      GenerationStats stats;
+      auto result = generate(lm, embeds, {}, *m.cache, options, m.eos_id, &stats)[0];
+      // Record what the cache now holds: the new prompt part and the answer tokens fed back.
+      m.cached.insert(m.cached.end(), expanded.begin() + common, expanded.end());
+      const int64_t fed = m.cache->length() - before - embeds.size(1);
+      m.cached.insert(m.cached.end(), result.tokens.begin(), result.tokens.begin() + fed);
+      t.prompt_tokens += stats.prompt_tokens;
+      t.generated_tokens += static_cast<int>(result.tokens.size());
+      t.prefill_ms += stats.prefill_ms;
+      t.decode_ms += stats.decode_ms;
+      t.status = to_string(result.status);
+      answers.push_back(trim(m.tokenizer->decode(result.tokens, /*skip_special_tokens=*/true)));
+      if (result.status == GenerationStatus::kDeadline) break;  // no time for later turns
     }
-    size_t common = 0;
-    while (common < m.cached.size() && common < expanded.size() && m.cached[common] == expanded[common]) ++common;
-    if (common == expanded.size()) --common;  // feed at least one token: generation needs its logits
-    m.cache->truncate(static_cast<int64_t>(common));
-    m.cached.resize(common);
-    at::Tensor embeds = m.embed(expanded, common, image_tokens[0]);
-    const int64_t before = m.cache->length();
-    GenerationStats stats;
-    auto result = generate(lm, embeds, {}, *m.cache, options, m.eos_id, &stats)[0];
-    // Record what the cache now holds: the new prompt part and the answer tokens fed back.
-    m.cached.insert(m.cached.end(), expanded.begin() + common, expanded.end());
-    const int64_t fed = m.cache->length() - before - embeds.size(1);
-    m.cached.insert(m.cached.end(), result.tokens.begin(), result.tokens.begin() + fed);
-    t.prompt_tokens += stats.prompt_tokens;
-    t.generated_tokens += static_cast<int>(result.tokens.size());
-    t.prefill_ms += stats.prefill_ms;
-    t.decode_ms += stats.decode_ms;
-    t.status = to_string(result.status);
-    answers.push_back(trim(m.tokenizer->decode(result.tokens, /*skip_special_tokens=*/true)));
-    if (result.status == GenerationStatus::kDeadline) break;  // no time for later turns
+  } catch (...) {
+    // The cache may hold part of a prompt that `cached` does not describe: start afresh.
+    m.cache.reset();
+    m.cached.clear();
+    throw;
   }
   t.total_ms = ms_since(t0);
   if (timings) *timings = t;
@@ -202,10 +215,10 @@ long long EsocialnavModel::parameter_count() const {
 std::string EsocialnavModel::describe() const {
   const VlmConfig& c = impl_->vlm->config();
   std::ostringstream s;
-  s << to_string(c.vision.arch) << " " << c.vision.num_layers << "x" << c.vision.hidden_size
-    << " (" << c.image_tokens() << " image tokens) + " << c.projector.type << " + "
-    << to_string(c.lm.arch) << " " << c.lm.num_layers << "x" << c.lm.hidden_size << ", "
-    << parameter_count() << " parameters";
+  s << to_string(c.vision.arch) << " " << c.vision.num_layers << "x" << c.vision.hidden_size << " ("
+    << c.image_tokens() << " image tokens) + " << c.projector.type << " + " << to_string(c.lm.arch)
+    << " " << c.lm.num_layers << "x" << c.lm.hidden_size << ", " << parameter_count()
+    << " parameters";
   return s.str();
 }
 
@@ -213,7 +226,8 @@ std::string default_model_dir() {
   if (const char* env = std::getenv("SOCNAV_MODEL_DIR"); env && *env) return env;
   const fs::path source = fs::path(SOCNAV_SOURCE_DIR) / kEmbeddedSubdir;
   std::error_code ec;
-  if (!std::string(SOCNAV_SOURCE_DIR).empty() && fs::is_directory(source, ec)) return source.string();
+  if (!std::string(SOCNAV_SOURCE_DIR).empty() && fs::is_directory(source, ec))
+    return source.string();
   const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
   if (!ec) {
     const fs::path beside = exe.parent_path() / kEmbeddedSubdir;

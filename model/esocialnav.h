@@ -19,14 +19,14 @@
 namespace socnav::model {
 
 struct AskTimings {
-  double image_ms = 0;     // preprocessing + vision tower + projector
-  double prefill_ms = 0;   // prompt forward passes (all turns) incl. each first token
-  double decode_ms = 0;    // later tokens (all turns)
-  double total_ms = 0;     // the whole call
-  int prompt_tokens = 0;   // tokens prefilled in this call (image tokens included)
+  double image_ms = 0;    // preprocessing + vision tower + projector
+  double prefill_ms = 0;  // prompt forward passes (all turns) incl. each first token
+  double decode_ms = 0;   // later tokens (all turns)
+  double total_ms = 0;    // the whole call
+  int prompt_tokens = 0;  // tokens prefilled in this call (image tokens included)
   int generated_tokens = 0;
-  std::string status;      // of the last answer: eos, max_tokens, deadline, context_full
-  double per_token_ms() const;
+  std::string status;           // of the last answer: eos, max_tokens, deadline, context_full
+  double per_token_ms() const;  // (prefill + decode) / generated tokens: wall ms per answer token
 };
 
 struct EsocialnavLoadOptions {
@@ -34,8 +34,8 @@ struct EsocialnavLoadOptions {
   // 10x slower (OpenMP barriers on an oversubscribed CPU; docs/model.md), and sweeps already run
   // episodes in parallel. BLAS keeps its own threads either way.
   int threads = 1;
-  bool merge_adapter = true; // merge a PEFT adapter found in the folder into the weights
-  int drop_first_patch = -1; // -1: as the config says; 0 / 1: override (TinyLLaVA compatibility)
+  bool merge_adapter = true;  // merge a PEFT adapter found in the folder into the weights
+  int drop_first_patch = -1;  // -1: as the config says; 0 / 1: override (TinyLLaVA compatibility)
   // Put E-SocialNav's task prompt before the first question (model/chat_template.h), as the
   // paper's compiled data does; only if the model was trained that way.
   bool task_system_prompt = false;
@@ -60,7 +60,7 @@ class EsocialnavModel {
                                       AskTimings* timings = nullptr);
 
   const std::string& dir() const;
-  std::string describe() const;    // one line: architectures, sizes, parameter count
+  std::string describe() const;  // one line: architectures, sizes, parameter count
   long long parameter_count() const;
 
  private:

@@ -24,10 +24,14 @@ double ms_since(std::chrono::steady_clock::time_point t0) {
 
 const char* to_string(GenerationStatus status) {
   switch (status) {
-    case GenerationStatus::kEos: return "eos";
-    case GenerationStatus::kMaxTokens: return "max_tokens";
-    case GenerationStatus::kDeadline: return "deadline";
-    case GenerationStatus::kContextFull: return "context_full";
+    case GenerationStatus::kEos:
+      return "eos";
+    case GenerationStatus::kMaxTokens:
+      return "max_tokens";
+    case GenerationStatus::kDeadline:
+      return "deadline";
+    case GenerationStatus::kContextFull:
+      return "context_full";
   }
   return "?";
 }
@@ -44,9 +48,8 @@ int pick_token(const at::Tensor& logits, double temperature, double top_p, doubl
   std::vector<int> order(n);
   std::iota(order.begin(), order.end(), 0);
   // Most probable first; ties by id so the order never depends on the sort implementation.
-  std::sort(order.begin(), order.end(), [&](int a, int b) {
-    return prob[a] != prob[b] ? prob[a] > prob[b] : a < b;
-  });
+  std::sort(order.begin(), order.end(),
+            [&](int a, int b) { return prob[a] != prob[b] ? prob[a] > prob[b] : a < b; });
   // Nucleus: the smallest prefix whose mass reaches top_p (at least one token).
   size_t keep = 0;
   double mass = 0;
@@ -66,7 +69,8 @@ std::vector<GenerationResult> generate(const LanguageModel& lm, const at::Tensor
   c10::InferenceMode inference;
   const auto t0 = std::chrono::steady_clock::now();
   if (embeds.dim() != 3 || embeds.size(1) == 0 || cache.batch() != embeds.size(0))
-    throw std::invalid_argument("generate: prompt embeddings must be (B, T > 0, C) with a cache of B rows");
+    throw std::invalid_argument(
+        "generate: prompt embeddings must be (B, T > 0, C) with a cache of B rows");
   const int64_t b = embeds.size(0), t = embeds.size(1), past = cache.length();
   const auto long_opts = at::TensorOptions().dtype(at::kLong);
   const auto bool_opts = at::TensorOptions().dtype(at::kBool);
@@ -74,17 +78,16 @@ std::vector<GenerationResult> generate(const LanguageModel& lm, const at::Tensor
   // Positions continue each row's sequence; padding takes the position of the next real token
   // (it is masked anyway), as HF's cumsum rule does.
   at::Tensor start = cache.next_positions().view({b, 1});
-  at::Tensor positions =
-      prompt_valid.defined()
-          ? start + (prompt_valid.to(at::kLong).cumsum(1) - 1).clamp_min(0)
-          : start + at::arange(t, long_opts).view({1, t});
+  at::Tensor positions = prompt_valid.defined()
+                             ? start + (prompt_valid.to(at::kLong).cumsum(1) - 1).clamp_min(0)
+                             : start + at::arange(t, long_opts).view({1, t});
   at::Tensor key_valid;
   if (cache.key_valid().defined() || prompt_valid.defined()) {
-    at::Tensor before = cache.key_valid().defined() ? cache.key_valid()
-                                                    : at::ones({b, past}, bool_opts);
-    key_valid = at::cat({before, prompt_valid.defined() ? prompt_valid.to(at::kBool)
-                                                        : at::ones({b, t}, bool_opts)},
-                        1);
+    at::Tensor before =
+        cache.key_valid().defined() ? cache.key_valid() : at::ones({b, past}, bool_opts);
+    key_valid = at::cat(
+        {before, prompt_valid.defined() ? prompt_valid.to(at::kBool) : at::ones({b, t}, bool_opts)},
+        1);
   }
   at::Tensor hidden = lm.forward(embeds, positions, key_valid, &cache);
   cache.set_key_valid(key_valid);
@@ -150,12 +153,14 @@ std::vector<GenerationResult> generate(const LanguageModel& lm, const at::Tensor
     at::Tensor step_valid;
     if (!all_active) {
       std::vector<std::uint8_t> flags(active.begin(), active.end());
-      step_valid = at::from_blob(flags.data(), {b, 1}, at::TensorOptions().dtype(at::kByte))
-                       .to(at::kBool);
+      step_valid =
+          at::from_blob(flags.data(), {b, 1}, at::TensorOptions().dtype(at::kByte)).to(at::kBool);
     }
     if (key_valid.defined() || !all_active) {
-      at::Tensor before = key_valid.defined() ? key_valid : at::ones({b, cache.length()}, bool_opts);
-      key_valid = at::cat({before, step_valid.defined() ? step_valid : at::ones({b, 1}, bool_opts)}, 1);
+      at::Tensor before =
+          key_valid.defined() ? key_valid : at::ones({b, cache.length()}, bool_opts);
+      key_valid =
+          at::cat({before, step_valid.defined() ? step_valid : at::ones({b, 1}, bool_opts)}, 1);
     }
     hidden = lm.forward(lm.embed(ids), next_pos.view({b, 1}), key_valid, &cache);
     cache.set_key_valid(key_valid);

@@ -46,7 +46,9 @@ struct GenerationStats {
   int generated_tokens = 0;  // decode steps run (max over rows)
   double prefill_ms = 0;     // prompt forward + first token
   double decode_ms = 0;      // all later steps
-  double per_token_ms() const { return generated_tokens > 1 ? decode_ms / (generated_tokens - 1) : 0; }
+  double per_token_ms() const {
+    return generated_tokens > 1 ? decode_ms / (generated_tokens - 1) : 0;
+  }
 };
 
 class LanguageModel;

@@ -139,10 +139,10 @@ sim::Image center_crop(const sim::Image& image, int width, int height) {
   out.height = height;
   out.rgb.assign(static_cast<size_t>(width) * height * 3, 0);
   // Offsets of the crop in the source (negative: the source sits inside a black border).
-  const int top = (image.height - height) >= 0 ? (image.height - height) / 2
-                                               : -((height - image.height) / 2);
-  const int left = (image.width - width) >= 0 ? (image.width - width) / 2
-                                              : -((width - image.width) / 2);
+  const int top =
+      (image.height - height) >= 0 ? (image.height - height) / 2 : -((height - image.height) / 2);
+  const int left =
+      (image.width - width) >= 0 ? (image.width - width) / 2 : -((width - image.width) / 2);
   for (int y = 0; y < height; ++y) {
     int sy = y + top;
     if (sy < 0 || sy >= image.height) continue;
@@ -174,7 +174,8 @@ std::vector<float> preprocess_image(const sim::Image& input, const ImageProcesso
   sim::Image image = input;
   if (cfg.pad_to_square) {
     std::array<std::uint8_t, 3> fill{};
-    for (int c = 0; c < 3; ++c) fill[c] = static_cast<std::uint8_t>(static_cast<int>(cfg.mean[c] * 255));
+    for (int c = 0; c < 3; ++c)
+      fill[c] = static_cast<std::uint8_t>(static_cast<int>(cfg.mean[c] * 255));
     image = pad_to_square(image, fill);
   }
   if (cfg.resize == ImageProcessorConfig::Resize::kExact) {
@@ -199,8 +200,8 @@ std::vector<float> preprocess_image(const sim::Image& input, const ImageProcesso
     float* dst = &out[c * plane];
     for (size_t i = 0; i < plane; ++i) {
       // HF rescale multiplies in float64 and stores float32; normalise runs in float32.
-      const float x = static_cast<float>(static_cast<double>(image.rgb[i * 3 + c]) *
-                                         cfg.rescale_factor);
+      const float x =
+          static_cast<float>(static_cast<double>(image.rgb[i * 3 + c]) * cfg.rescale_factor);
       dst[i] = (x - mean) / std;
     }
   }

@@ -6,7 +6,10 @@
 namespace socnav::model {
 
 KvCache::KvCache(int layers, int64_t batch, int64_t kv_heads, int64_t head_dim, int64_t capacity)
-    : batch_(batch), kv_heads_(kv_heads), head_dim_(head_dim), capacity_(std::max<int64_t>(capacity, 1)) {
+    : batch_(batch),
+      kv_heads_(kv_heads),
+      head_dim_(head_dim),
+      capacity_(std::max<int64_t>(capacity, 1)) {
   for (int i = 0; i < layers; ++i) {
     keys_.push_back(at::empty({batch, kv_heads, capacity_, head_dim}));
     values_.push_back(at::empty({batch, kv_heads, capacity_, head_dim}));
@@ -18,7 +21,8 @@ void KvCache::grow(int64_t needed) {
   int64_t capacity = std::max(needed, capacity_ * 2);
   for (size_t i = 0; i < keys_.size(); ++i) {
     for (auto* buffers : {&keys_, &values_}) {
-      at::Tensor bigger = at::empty({batch_, kv_heads_, capacity, head_dim_}, (*buffers)[i].options());
+      at::Tensor bigger =
+          at::empty({batch_, kv_heads_, capacity, head_dim_}, (*buffers)[i].options());
       bigger.narrow(2, 0, length_).copy_((*buffers)[i].narrow(2, 0, length_));
       (*buffers)[i] = bigger;
     }

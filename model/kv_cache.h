@@ -17,7 +17,7 @@ class KvCache {
  public:
   KvCache(int layers, int64_t batch, int64_t kv_heads, int64_t head_dim, int64_t capacity);
 
-  int64_t length() const { return length_; }    // tokens stored (every layer alike)
+  int64_t length() const { return length_; }  // tokens stored (every layer alike)
   int64_t capacity() const { return capacity_; }
   int64_t batch() const { return batch_; }
   int layers() const { return static_cast<int>(keys_.size()); }

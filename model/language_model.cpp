@@ -70,7 +70,9 @@ class DecoderLayer : public Module {
   at::Tensor attend(const at::Tensor& h, const RotaryTables& rotary, const at::Tensor& masked,
                     KvCache* cache, int index) const {
     const int64_t b = h.size(0), t = h.size(1), d = c_.head_dim;
-    auto heads = [&](const at::Tensor& y, int64_t n) { return y.view({b, t, n, d}).transpose(1, 2); };
+    auto heads = [&](const at::Tensor& y, int64_t n) {
+      return y.view({b, t, n, d}).transpose(1, 2);
+    };
     at::Tensor q = apply_rotary(heads(q_->forward(h), c_.num_heads), rotary);
     at::Tensor k = apply_rotary(heads(k_->forward(h), c_.num_kv_heads), rotary);
     at::Tensor v = heads(v_->forward(h), c_.num_kv_heads);
@@ -98,9 +100,9 @@ LanguageModel::LanguageModel(const LmConfig& c) : config_(c) {
   for (int i = 0; i < c.num_layers; ++i)
     layers_.push_back(
         layers->register_module(std::to_string(i), std::make_shared<DecoderLayer>(config_)));
-  final_norm_ = model->register_module(
-      c.arch == LmArch::kPhi ? "final_layernorm" : "norm",
-      std::make_shared<Norm>(c.hidden_size, c.rms_norm(), true, c.norm_eps));
+  final_norm_ =
+      model->register_module(c.arch == LmArch::kPhi ? "final_layernorm" : "norm",
+                             std::make_shared<Norm>(c.hidden_size, c.rms_norm(), true, c.norm_eps));
   if (!c.tie_word_embeddings) {
     auto head = group(*this, "lm_head");
     lm_head_weight_ = head->register_parameter("weight", at::zeros({c.vocab_size, c.hidden_size}));

@@ -22,7 +22,8 @@ Activation parse_activation(const std::string& name, const std::string& where) {
 
 at::Tensor activate(const at::Tensor& x, Activation act) {
   switch (act) {
-    case Activation::kGelu: return at::gelu(x);
+    case Activation::kGelu:
+      return at::gelu(x);
     case Activation::kGeluTanh:  // torch gelu(approximate="tanh"): the same function as gelu_new
     case Activation::kGeluNew: {
       // HF NewGELUActivation 0.5 x (1 + tanh(k (x + 0.044715 x^3))), written as the identical
@@ -31,9 +32,12 @@ at::Tensor activate(const at::Tensor& x, Activation act) {
       const double k2 = 2.0 * std::sqrt(2.0 / M_PI);
       return x * at::sigmoid(x * (x * x * (k2 * 0.044715) + k2));
     }
-    case Activation::kQuickGelu: return x * at::sigmoid(1.702 * x);
-    case Activation::kSilu: return at::silu(x);
-    case Activation::kRelu: return at::relu(x);
+    case Activation::kQuickGelu:
+      return x * at::sigmoid(1.702 * x);
+    case Activation::kSilu:
+      return at::silu(x);
+    case Activation::kRelu:
+      return at::relu(x);
   }
   return x;
 }
@@ -55,9 +59,10 @@ RotaryTables rotary_tables(const at::Tensor& positions, int rotary_dim, double t
   at::Tensor exponent =
       at::arange(0, rotary_dim, 2, at::TensorOptions().dtype(at::kLong)).to(at::kFloat) /
       static_cast<double>(rotary_dim);
-  at::Tensor inv_freq = 1.0 / at::pow(theta, exponent);                           // (rot/2)
-  at::Tensor freqs = positions.to(at::kFloat).unsqueeze(-1) * inv_freq.view({1, 1, -1});  // (B,T,rot/2)
-  at::Tensor emb = at::cat({freqs, freqs}, -1).unsqueeze(1);                      // (B,1,T,rot)
+  at::Tensor inv_freq = 1.0 / at::pow(theta, exponent);  // (rot/2)
+  at::Tensor freqs =
+      positions.to(at::kFloat).unsqueeze(-1) * inv_freq.view({1, 1, -1});  // (B,T,rot/2)
+  at::Tensor emb = at::cat({freqs, freqs}, -1).unsqueeze(1);               // (B,1,T,rot)
   return {emb.cos(), emb.sin()};
 }
 
@@ -121,7 +126,8 @@ at::Generator generator_for(std::uint64_t seed, const std::string& name) {
 }
 
 bool ends_with(const std::string& s, const std::string& suffix) {
-  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+  return s.size() >= suffix.size() &&
+         s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
 }
 
 }  // namespace
@@ -136,8 +142,7 @@ void init_uniform(at::Tensor& t, double bound, std::uint64_t seed, const std::st
   t.uniform_(-bound, bound, generator_for(seed, name));
 }
 
-void init_module(torch::nn::Module& module, double stddev, std::uint64_t seed,
-                 double layer_scale) {
+void init_module(torch::nn::Module& module, double stddev, std::uint64_t seed, double layer_scale) {
   at::NoGradGuard no_grad;
   for (auto& item : module.named_parameters()) {
     const std::string& name = item.key();

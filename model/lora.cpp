@@ -44,7 +44,8 @@ double LoraConfig::scaling() const {
 void LoraConfig::validate(const std::string& where) const {
   if (r <= 0) throw InputError({where, 0, 0}, "lora r must be > 0, got " + std::to_string(r));
   if (!(dropout >= 0 && dropout < 1))
-    throw InputError({where, 0, 0}, "lora dropout must be in [0, 1), got " + std::to_string(dropout));
+    throw InputError({where, 0, 0},
+                     "lora dropout must be in [0, 1), got " + std::to_string(dropout));
   if (target_modules.empty()) throw InputError({where, 0, 0}, "lora target_modules is empty");
 }
 
@@ -90,7 +91,8 @@ void Linear::add_lora(int r, double scaling, double dropout, std::uint64_t seed,
   lora_a_ = lora_a_holder_->named_parameters()["weight"];
   lora_b_ = lora_b_holder_->named_parameters()["weight"];
   // PEFT: kaiming_uniform_(a = sqrt(5)) -> bound 1 / sqrt(in); B = 0 so the adapter starts at 0.
-  init_uniform(lora_a_, 1.0 / std::sqrt(static_cast<double>(in_features())), seed, name + ".lora_A");
+  init_uniform(lora_a_, 1.0 / std::sqrt(static_cast<double>(in_features())), seed,
+               name + ".lora_A");
   scaling_ = scaling;
   dropout_ = dropout;
   merged_ = false;
@@ -126,7 +128,8 @@ std::vector<std::pair<std::string, std::shared_ptr<Linear>>> named_linears(
     torch::nn::Module& root) {
   std::vector<std::pair<std::string, std::shared_ptr<Linear>>> out;
   for (const auto& item : root.named_modules("", /*include_self=*/false))
-    if (auto lin = std::dynamic_pointer_cast<Linear>(item.value())) out.emplace_back(item.key(), lin);
+    if (auto lin = std::dynamic_pointer_cast<Linear>(item.value()))
+      out.emplace_back(item.key(), lin);
   return out;
 }
 
@@ -267,8 +270,8 @@ LoraConfig load_lora_adapter(const std::string& dir, torch::nn::Module& root,
     const std::string rest = key.substr(std::string(kPeftPrefix).size());
     std::string path;
     bool is_a = false;
-    for (std::string suffix : {".lora_A.weight", ".lora_B.weight", ".lora_A.default.weight",
-                               ".lora_B.default.weight"}) {
+    for (std::string suffix :
+         {".lora_A.weight", ".lora_B.weight", ".lora_A.default.weight", ".lora_B.default.weight"}) {
       if (rest.size() > suffix.size() &&
           rest.compare(rest.size() - suffix.size(), suffix.size(), suffix) == 0) {
         path = rest.substr(0, rest.size() - suffix.size());

@@ -61,8 +61,7 @@ class Linear : public torch::nn::Module {
 };
 
 // Every Linear under `root` with its path ("model.layers.0.self_attn.q_proj"), in module order.
-std::vector<std::pair<std::string, std::shared_ptr<Linear>>> named_linears(
-    torch::nn::Module& root);
+std::vector<std::pair<std::string, std::shared_ptr<Linear>>> named_linears(torch::nn::Module& root);
 
 // Adds an adapter to each matching Linear under `root`; returns how many. Throws
 // std::invalid_argument when nothing matches (a typo in target_modules must not pass silently).

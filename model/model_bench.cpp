@@ -5,12 +5,12 @@
 #include <c10/core/InferenceMode.h>
 #include <sys/resource.h>
 #include <time.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cstring>
 #include <filesystem>
-#include <unistd.h>
 #include <stdexcept>
 #include <vector>
 
@@ -62,7 +62,8 @@ sim::Image synthetic_frame(int side) {
       const bool floor = y > side / 2;
       p[0] = floor ? 90 : 170, p[1] = floor ? 90 : 200, p[2] = floor ? 80 : 235;
       for (int i = 0; i < 4; ++i)
-        if (std::hypot(x - cx[i], y - cy[i]) < side / 20.0) p[0] = 200, p[1] = 40 + 40 * i, p[2] = 40;
+        if (std::hypot(x - cx[i], y - cy[i]) < side / 20.0)
+          p[0] = 200, p[1] = 40 + 40 * i, p[2] = 40;
     }
   return im;
 }
@@ -187,7 +188,8 @@ nlohmann::json bench_phi2_random(const ModelBenchOptions& o) {
 // each answer is random_new_tokens long: set it to a typical answer's length).
 nlohmann::json bench_tiny_random(const ModelBenchOptions& o) {
   namespace fs = std::filesystem;
-  const fs::path dir = fs::temp_directory_path() / ("socnav_bench_model_" + std::to_string(::getpid()));
+  const fs::path dir =
+      fs::temp_directory_path() / ("socnav_bench_model_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   {
     BpeTrainOptions bo;
@@ -244,8 +246,9 @@ nlohmann::json run_model_bench(const ModelBenchOptions& o) {
   else if (o.config == "esocialnav-tiny-random")
     j = bench_tiny_random(o);
   else
-    throw std::invalid_argument("bench model: unknown --config '" + o.config +
-                                "' (known: phi2-random, esocialnav-tiny-random), or pass --model DIR");
+    throw std::invalid_argument(
+        "bench model: unknown --config '" + o.config +
+        "' (known: phi2-random, esocialnav-tiny-random), or pass --model DIR");
   j["peak_rss_mb"] = peak_rss_mb();  // before the bandwidth probe's buffers
   const double bandwidth = measure_memcpy_bandwidth_gbs();
   j["memcpy_bandwidth_gbs"] = bandwidth;

@@ -8,26 +8,25 @@
 //     greedy decode, with tokens/s against this machine's memory bandwidth (a decode step reads
 //     every weight once, so bandwidth / weight bytes bounds tokens/s).
 // Reports medians over runs, peak RSS and the measured memcpy bandwidth. Torch-free header.
-#include <string>
-
 #include <nlohmann/json.hpp>
+#include <string>
 
 #include "sim/core/image.h"
 
 namespace socnav::model {
 
 struct ModelBenchOptions {
-  std::string model_dir;   // a checkpoint folder, or empty with `config`
-  std::string config;      // "phi2-random" or "esocialnav-tiny-random"
-  int layers = 0;          // phi2-random: decoder layers (0 = Phi-2's 32)
-  int runs = 5;            // measured runs (after one warm-up)
+  std::string model_dir;  // a checkpoint folder, or empty with `config`
+  std::string config;     // "phi2-random" or "esocialnav-tiny-random"
+  int layers = 0;         // phi2-random: decoder layers (0 = Phi-2's 32)
+  int runs = 5;           // measured runs (after one warm-up)
   int threads = 1;
-  int max_new_tokens = 128;        // checkpoint: stops at eos as the policy does
-  int random_prompt_tokens = 64;   // phi2-random prompt length
-  int random_new_tokens = 16;      // random configs: tokens decoded per run (no eos)
+  int max_new_tokens = 128;       // checkpoint: stops at eos as the policy does
+  int random_prompt_tokens = 64;  // phi2-random prompt length
+  int random_new_tokens = 16;     // random configs: tokens decoded per run (no eos)
   std::string question = "What should the robot do?";
-  bool dialog = false;             // the five-question dialog instead of one question
-  sim::Image image;                // empty: a seeded synthetic 384x384 frame
+  bool dialog = false;  // the five-question dialog instead of one question
+  sim::Image image;     // empty: a seeded synthetic 384x384 frame
 };
 
 // Throws InputError for a bad folder, std::invalid_argument for an unknown config.

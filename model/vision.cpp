@@ -21,7 +21,8 @@ std::shared_ptr<Module> group(Module& parent, const std::string& name) {
 // One pre-LN transformer block: x + attn(norm1(x)) [* ls1], then + mlp(norm2(x)) [* ls2].
 class VitLayer : public Module {
  public:
-  explicit VitLayer(const VisionConfig& c) : heads_(c.num_heads), act_(parse_activation(c.hidden_act, "vision config")) {
+  explicit VitLayer(const VisionConfig& c)
+      : heads_(c.num_heads), act_(parse_activation(c.hidden_act, "vision config")) {
     const int64_t h = c.hidden_size;
     const bool dino = c.arch == VisionArch::kDinov2;
     auto make_norm = [&](Module& parent, const char* name) {
@@ -88,7 +89,8 @@ VisionTower::VisionTower(const VisionConfig& c, int layers) : config_(c), layers
   if (c.arch == VisionArch::kDinov2) {
     embed = group(*this, "embeddings");
     cls_ = embed->register_parameter("cls_token", at::zeros({1, 1, h}));
-    position_ = embed->register_parameter("position_embeddings", at::zeros({1, c.num_positions(), h}));
+    position_ =
+        embed->register_parameter("position_embeddings", at::zeros({1, c.num_positions(), h}));
     auto proj = group(*group(*embed, "patch_embeddings"), "projection");
     patch_weight_ = proj->register_parameter("weight", at::zeros({h, c.num_channels, p, p}));
     patch_bias_ = proj->register_parameter("bias", at::zeros({h}));
@@ -118,7 +120,7 @@ at::Tensor VisionTower::embeddings(const at::Tensor& pixels) const {
     throw std::invalid_argument("VisionTower: pixel values must be (B, " +
                                 std::to_string(config_.num_channels) + ", H, W)");
   const int64_t b = pixels.size(0), p = config_.patch_size;
-  const int64_t gh = pixels.size(2) / p, gw = pixels.size(3) / p;  // the conv floors
+  const int64_t gh = pixels.size(2) / p, gw = pixels.size(3) / p;         // the conv floors
   at::Tensor x = at::conv2d(pixels, patch_weight_, patch_bias_, {p, p});  // (B, hidden, gh, gw)
   x = x.flatten(2).transpose(1, 2);                                       // (B, N, hidden)
   const int64_t hidden = x.size(2);
@@ -130,7 +132,8 @@ at::Tensor VisionTower::embeddings(const at::Tensor& pixels) const {
     case VisionArch::kClip: {
       if (gh * gw + 1 != position_.size(0))
         throw std::invalid_argument("CLIP: the input grid differs from the position table");
-      x = at::cat({cls_.view({1, 1, hidden}).expand({b, 1, hidden}), x}, 1) + position_.unsqueeze(0);
+      x = at::cat({cls_.view({1, 1, hidden}).expand({b, 1, hidden}), x}, 1) +
+          position_.unsqueeze(0);
       return pre_norm_->forward(x);
     }
     case VisionArch::kDinov2: {
@@ -140,7 +143,8 @@ at::Tensor VisionTower::embeddings(const at::Tensor& pixels) const {
       if (table != gh * gw || gh != gw) {
         // HF Dinov2Embeddings.interpolate_pos_encoding: bicubic, align_corners=False, float32.
         const int64_t side = static_cast<int64_t>(std::sqrt(static_cast<double>(table)));
-        at::Tensor grid = position_.narrow(1, 1, table).reshape({1, side, side, hidden}).permute({0, 3, 1, 2});
+        at::Tensor grid =
+            position_.narrow(1, 1, table).reshape({1, side, side, hidden}).permute({0, 3, 1, 2});
         grid = at::upsample_bicubic2d(grid.to(at::kFloat), {gh, gw}, /*align_corners=*/false);
         grid = grid.permute({0, 2, 3, 1}).reshape({1, gh * gw, hidden});
         pos = at::cat({position_.narrow(1, 0, 1), grid.to(position_.scalar_type())}, 1);

@@ -42,9 +42,9 @@ class VisionTower : public torch::nn::Module {
   int layers_;
   std::vector<std::shared_ptr<VitLayer>> blocks_;
   at::Tensor patch_weight_, patch_bias_;  // (hidden, C, p, p), (hidden) or undefined
-  at::Tensor position_;                   // SigLIP/CLIP (positions, hidden); DINOv2 (1, positions, hidden)
-  at::Tensor cls_;                        // CLIP (hidden); DINOv2 (1, 1, hidden)
-  std::shared_ptr<Norm> pre_norm_;        // CLIP pre_layrnorm
+  at::Tensor position_;  // SigLIP/CLIP (positions, hidden); DINOv2 (1, positions, hidden)
+  at::Tensor cls_;       // CLIP (hidden); DINOv2 (1, 1, hidden)
+  std::shared_ptr<Norm> pre_norm_;  // CLIP pre_layrnorm
 };
 
 // Applies the feature selection to hidden states (B, T, hidden): drops the CLS token of CLIP /

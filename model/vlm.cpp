@@ -34,9 +34,7 @@ bool is_lora(const std::string& name) {
   return name.find(".lora_A.") != std::string::npos || name.find(".lora_B.") != std::string::npos;
 }
 
-bool starts_with(const std::string& s, const char* prefix) {
-  return s.rfind(prefix, 0) == 0;
-}
+bool starts_with(const std::string& s, const char* prefix) { return s.rfind(prefix, 0) == 0; }
 
 std::vector<at::Tensor> params_with_prefix(const torch::nn::Module& m, const char* prefix) {
   std::vector<at::Tensor> out;
@@ -195,7 +193,8 @@ at::Tensor Vlm::embed_prompt(const std::vector<int>& ids, const at::Tensor& imag
     throw std::invalid_argument("embed_prompt: the prompt has an image placeholder but no image");
   if (placeholders == 0) {
     if (image_tokens.defined())
-      throw std::invalid_argument("embed_prompt: an image was given but the prompt has no placeholder");
+      throw std::invalid_argument(
+          "embed_prompt: an image was given but the prompt has no placeholder");
     return embed(before);
   }
   return at::cat({embed(before), image_tokens, embed(after)}, 0);
@@ -224,7 +223,8 @@ VlmOutput Vlm::forward(const VlmBatch& batch) const {
     int64_t at_pos = -1;
     for (int64_t i = 0; i < t; ++i)
       if (row[i] == config_.image_token_index) {
-        if (at_pos >= 0) throw std::invalid_argument("Vlm::forward: two image placeholders in a row");
+        if (at_pos >= 0)
+          throw std::invalid_argument("Vlm::forward: two image placeholders in a row");
         at_pos = i;
       }
     if (at_pos < 0) {
@@ -242,8 +242,9 @@ VlmOutput Vlm::forward(const VlmBatch& batch) const {
                                   mask[r].narrow(0, at_pos + 1, t - at_pos - 1)}));
       if (with_labels) {
         at::Tensor l = batch.labels[r].to(at::kLong);
-        row_labels.push_back(at::cat({l.narrow(0, 0, at_pos), at::full({n}, kIgnoreIndex, at::kLong),
-                                      l.narrow(0, at_pos + 1, t - at_pos - 1)}));
+        row_labels.push_back(
+            at::cat({l.narrow(0, 0, at_pos), at::full({n}, kIgnoreIndex, at::kLong),
+                     l.narrow(0, at_pos + 1, t - at_pos - 1)}));
       }
     }
     longest = std::max(longest, row_embeds.back().size(0));
@@ -252,16 +253,19 @@ VlmOutput Vlm::forward(const VlmBatch& batch) const {
   for (int64_t r = 0; r < b; ++r) {
     const int64_t pad = longest - row_embeds[r].size(0);
     if (pad == 0) continue;
-    row_embeds[r] = at::cat({row_embeds[r], at::zeros({pad, row_embeds[r].size(1)}, row_embeds[r].options())});
+    row_embeds[r] =
+        at::cat({row_embeds[r], at::zeros({pad, row_embeds[r].size(1)}, row_embeds[r].options())});
     row_mask[r] = at::cat({row_mask[r], at::zeros({pad}, at::kBool)});
-    if (with_labels) row_labels[r] = at::cat({row_labels[r], at::full({pad}, kIgnoreIndex, at::kLong)});
+    if (with_labels)
+      row_labels[r] = at::cat({row_labels[r], at::full({pad}, kIgnoreIndex, at::kLong)});
   }
   VlmOutput out;
   at::Tensor embeds = at::stack(row_embeds);
   out.attention_mask = at::stack(row_mask);
   at::Tensor positions = (out.attention_mask.to(at::kLong).cumsum(1) - 1).clamp_min(0);
   const bool all_real = out.attention_mask.all().item<bool>();
-  at::Tensor hidden = lm_->forward(embeds, positions, all_real ? at::Tensor() : out.attention_mask, nullptr);
+  at::Tensor hidden =
+      lm_->forward(embeds, positions, all_real ? at::Tensor() : out.attention_mask, nullptr);
   out.logits = lm_->logits(hidden);
   if (with_labels) {
     out.labels = at::stack(row_labels);
@@ -285,7 +289,8 @@ std::vector<GenerationResult> Vlm::generate(const std::vector<VlmPrompt>& prompt
   std::vector<at::Tensor> rows;
   int64_t longest = 0, with_image = 0;
   for (const auto& p : prompts) {
-    rows.push_back(embed_prompt(p.ids, p.pixel_values.defined() ? image_tokens[with_image++] : at::Tensor()));
+    rows.push_back(
+        embed_prompt(p.ids, p.pixel_values.defined() ? image_tokens[with_image++] : at::Tensor()));
     longest = std::max(longest, rows.back().size(0));
   }
   if (longest == 0) throw std::invalid_argument("Vlm::generate: empty prompt");
@@ -300,12 +305,17 @@ std::vector<GenerationResult> Vlm::generate(const std::vector<VlmPrompt>& prompt
     padded = padded || n < longest;
   }
   KvCache cache = lm_->make_cache(b, longest + std::max(options.max_new_tokens, 0));
-  return model::generate(*lm_, embeds, padded ? valid : at::Tensor(), cache, options, eos_id(), stats);
+  return model::generate(*lm_, embeds, padded ? valid : at::Tensor(), cache, options, eos_id(),
+                         stats);
 }
 
 // ---------------------------------------------------------------------------------------------
-std::vector<at::Tensor> Vlm::projector_parameters() const { return params_with_prefix(*this, "connector."); }
-std::vector<at::Tensor> Vlm::vision_parameters() const { return params_with_prefix(*this, "vision_tower."); }
+std::vector<at::Tensor> Vlm::projector_parameters() const {
+  return params_with_prefix(*this, "connector.");
+}
+std::vector<at::Tensor> Vlm::vision_parameters() const {
+  return params_with_prefix(*this, "vision_tower.");
+}
 std::vector<at::Tensor> Vlm::lm_parameters() const { return params_with_prefix(*this, kLmPrefix); }
 
 std::vector<at::Tensor> Vlm::lora_parameters() const {
@@ -318,7 +328,7 @@ std::vector<at::Tensor> Vlm::lora_parameters() const {
 void Vlm::set_trainable(bool projector, bool vision, bool lm, bool lora) {
   for (auto& item : named_parameters()) {
     const std::string& name = item.key();
-    bool on = is_lora(name)                       ? lora
+    bool on = is_lora(name)                        ? lora
               : starts_with(name, "connector.")    ? projector
               : starts_with(name, "vision_tower.") ? vision
                                                    : lm;
@@ -346,8 +356,10 @@ void Vlm::save_checkpoint(const std::string& dir, const VlmSaveOptions& options)
   const bool write_adapter = lora_ && !options.merge_lora;
   // The base file holds merged weights only when asked; an adapter is always written unmerged.
   if (lora_) {
-    if (options.merge_lora) merge_lora();
-    else unmerge_lora();
+    if (options.merge_lora)
+      merge_lora();
+    else
+      unmerge_lora();
   }
   std::vector<std::pair<std::string, at::Tensor>> tensors;
   {
@@ -366,8 +378,10 @@ void Vlm::save_checkpoint(const std::string& dir, const VlmSaveOptions& options)
     fs::remove(root / "adapter_model.safetensors");
   }
   if (lora_) {
-    if (was_merged) merge_lora();
-    else unmerge_lora();
+    if (was_merged)
+      merge_lora();
+    else
+      unmerge_lora();
   }
 }
 

@@ -60,9 +60,9 @@ at::Tensor sequence_log_probs(const at::Tensor& logits, const at::Tensor& labels
                               bool average = false);
 
 struct VlmLoadOptions {
-  bool apply_adapter = true;              // load the PEFT adapter of the checkpoint, if any
-  bool merge_adapter = true;              // and merge it into the weights (free at inference)
-  std::optional<bool> drop_first_patch;   // override the config (TinyLLaVA compatibility)
+  bool apply_adapter = true;             // load the PEFT adapter of the checkpoint, if any
+  bool merge_adapter = true;             // and merge it into the weights (free at inference)
+  std::optional<bool> drop_first_patch;  // override the config (TinyLLaVA compatibility)
 };
 
 struct VlmSaveOptions {

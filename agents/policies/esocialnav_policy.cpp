@@ -89,8 +89,8 @@ class EsocialnavPolicy : public Policy {
     model::AskTimings t;
     std::vector<std::string> answers = model_->ask_dialog(*obs.image, questions_, gen, &t);
     d.text = action_turn_ < answers.size() ? answers[action_turn_] : std::string();
-    d.timings_ms = {{"image_ms", t.image_ms},       {"prefill_ms", t.prefill_ms},
-                    {"decode_ms", t.decode_ms},     {"total_ms", t.total_ms},
+    d.timings_ms = {{"image_ms", t.image_ms},           {"prefill_ms", t.prefill_ms},
+                    {"decode_ms", t.decode_ms},         {"total_ms", t.total_ms},
                     {"prompt_tokens", t.prompt_tokens}, {"generated_tokens", t.generated_tokens}};
     if (action_turn_ >= answers.size()) {
       d.status = "model: " + t.status + " before the action question";

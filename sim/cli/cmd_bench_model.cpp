@@ -19,23 +19,32 @@ struct ModelArgs {
 
 BenchRegistrar reg("model", [](CLI::App& app) -> std::function<int()> {
   auto args = std::make_shared<ModelArgs>();
-  auto* cmd = app.add_subcommand("model", "Model answer latency: encode, prefill, per token (JSON)");
+  auto* cmd =
+      app.add_subcommand("model", "Model answer latency: encode, prefill, per token (JSON)");
   auto* model = cmd->add_option("--model", args->options.model_dir,
                                 "Checkpoint folder (default: the embedded model)");
-  cmd->add_option("--config", args->options.config, "Random weights instead: phi2-random, esocialnav-tiny-random")
+  cmd->add_option("--config", args->options.config,
+                  "Random weights instead: phi2-random, esocialnav-tiny-random")
       ->excludes(model);
   cmd->add_option("--layers", args->options.layers, "phi2-random: decoder layers (default 32)")
       ->check(CLI::Range(1, 32));
   cmd->add_option("--runs", args->options.runs, "Measured runs after one warm-up")
-      ->capture_default_str()->check(CLI::Range(1, 1000));
+      ->capture_default_str()
+      ->check(CLI::Range(1, 1000));
   cmd->add_option("--threads", args->options.threads, "Torch threads")
-      ->capture_default_str()->check(CLI::Range(1, 64));
+      ->capture_default_str()
+      ->check(CLI::Range(1, 64));
   cmd->add_option("--max-new-tokens", args->options.max_new_tokens, "Checkpoint: answer length cap")
-      ->capture_default_str()->check(CLI::Range(1, 4096));
-  cmd->add_option("--prompt-tokens", args->options.random_prompt_tokens, "phi2-random: prompt length")
-      ->capture_default_str()->check(CLI::Range(1, 2048));
-  cmd->add_option("--new-tokens", args->options.random_new_tokens, "random configs: tokens per answer")
-      ->capture_default_str()->check(CLI::Range(2, 2048));
+      ->capture_default_str()
+      ->check(CLI::Range(1, 4096));
+  cmd->add_option("--prompt-tokens", args->options.random_prompt_tokens,
+                  "phi2-random: prompt length")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 2048));
+  cmd->add_option("--new-tokens", args->options.random_new_tokens,
+                  "random configs: tokens per answer")
+      ->capture_default_str()
+      ->check(CLI::Range(2, 2048));
   cmd->add_option("--question", args->options.question, "Checkpoint: the question asked")
       ->capture_default_str();
   cmd->add_flag("--dialog", args->options.dialog, "Checkpoint: the five-question dialog");

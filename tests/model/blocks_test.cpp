@@ -1,9 +1,8 @@
 // Each building block against a plain loop-by-loop reference written here, on tiny random
 // inputs: activations, LayerNorm / RMSNorm, rotary (full and partial), attention (grouped heads,
 // masks), patch embedding, and the vision towers' first layers.
-#include <gtest/gtest.h>
-
 #include <ATen/ATen.h>
+#include <gtest/gtest.h>
 
 #include <cmath>
 #include <vector>
@@ -36,16 +35,23 @@ TEST(Blocks, ActivationsMatchTheirFormulas) {
     return y;
   };
   const double k = std::sqrt(2.0 / M_PI);
-  auto tanh_gelu = [&](double v) { return 0.5 * v * (1 + std::tanh(k * (v + 0.044715 * v * v * v))); };
+  auto tanh_gelu = [&](double v) {
+    return 0.5 * v * (1 + std::tanh(k * (v + 0.044715 * v * v * v)));
+  };
   expect_close(activate(x, Activation::kGeluNew), ref(tanh_gelu));
   expect_close(activate(x, Activation::kGeluTanh), ref(tanh_gelu));
   expect_close(activate(x, Activation::kGelu),
                ref([](double v) { return 0.5 * v * (1 + std::erf(v / std::sqrt(2.0))); }));
   expect_close(activate(x, Activation::kQuickGelu),
                ref([](double v) { return v / (1 + std::exp(-1.702 * v)); }));
-  expect_close(activate(x, Activation::kSilu), ref([](double v) { return v / (1 + std::exp(-v)); }));
+  expect_close(activate(x, Activation::kSilu),
+               ref([](double v) { return v / (1 + std::exp(-v)); }));
   // The exact and tanh GELUs really differ (the test would catch a swapped name).
-  EXPECT_GT((activate(x, Activation::kGelu) - activate(x, Activation::kGeluNew)).abs().max().item<double>(), 1e-4);
+  EXPECT_GT((activate(x, Activation::kGelu) - activate(x, Activation::kGeluNew))
+                .abs()
+                .max()
+                .item<double>(),
+            1e-4);
   EXPECT_THROW(parse_activation("gelu_fancy", "cfg"), InputError);
   EXPECT_EQ(parse_activation("gelu_new", "cfg"), Activation::kGeluNew);
 }
@@ -65,7 +71,8 @@ TEST(Blocks, LayerNormAndRmsNormMatchLoops) {
       ms /= 16;
       for (int64_t c = 0; c < 16; ++c) {
         double v = x[i][j][c].item<double>();
-        ln[i][j][c] = (v - mean) / std::sqrt(var + 1e-5) * w[c].item<double>() + b[c].item<double>();
+        ln[i][j][c] =
+            (v - mean) / std::sqrt(var + 1e-5) * w[c].item<double>() + b[c].item<double>();
         rms[i][j][c] = v / std::sqrt(ms + 1e-6) * w[c].item<double>();
       }
     }
@@ -87,7 +94,8 @@ at::Tensor rotary_reference(const at::Tensor& x, const at::Tensor& pos, int rot,
       for (int64_t ti = 0; ti < t; ++ti)
         for (int i = 0; i < rot / 2; ++i) {
           double angle = pos[bi][ti].item<double>() * std::pow(theta, -2.0 * i / rot);
-          double x1 = x[bi][hi][ti][i].item<double>(), x2 = x[bi][hi][ti][i + rot / 2].item<double>();
+          double x1 = x[bi][hi][ti][i].item<double>(),
+                 x2 = x[bi][hi][ti][i + rot / 2].item<double>();
           y[bi][hi][ti][i] = x1 * std::cos(angle) - x2 * std::sin(angle);
           y[bi][hi][ti][i + rot / 2] = x2 * std::cos(angle) + x1 * std::sin(angle);
         }
@@ -126,7 +134,8 @@ at::Tensor attention_reference(const at::Tensor& q, const at::Tensor& k, const a
             continue;
           }
           double dot = 0;
-          for (int64_t c = 0; c < d; ++c) dot += q[bi][hi][i][c].item<double>() * k[bi][kv][j][c].item<double>();
+          for (int64_t c = 0; c < d; ++c)
+            dot += q[bi][hi][i][c].item<double>() * k[bi][kv][j][c].item<double>();
           s[j] = dot / std::sqrt(static_cast<double>(d));
           top = std::max(top, s[j]);
         }
@@ -146,9 +155,11 @@ TEST(Blocks, AttentionWithGroupedHeadsAndCausalMask) {
   at::Tensor q = randn({2, 4, 5, 8}, 6), k = randn({2, 2, 5, 8}, 7), v = randn({2, 2, 5, 8}, 8);
   at::Tensor masked = causal_mask(2, 0, 5, {});
   ASSERT_TRUE(masked.defined());
-  expect_close(attention(q, k, v, masked, 1.0 / std::sqrt(8.0)), attention_reference(q, k, v, masked), 1e-5);
+  expect_close(attention(q, k, v, masked, 1.0 / std::sqrt(8.0)),
+               attention_reference(q, k, v, masked), 1e-5);
   // No mask: every query sees every key.
-  expect_close(attention(q, k, v, {}, 1.0 / std::sqrt(8.0)), attention_reference(q, k, v, {}), 1e-5);
+  expect_close(attention(q, k, v, {}, 1.0 / std::sqrt(8.0)), attention_reference(q, k, v, {}),
+               1e-5);
   // Padding: row 0's first two keys are padding; queries must ignore them.
   at::Tensor valid = at::ones({2, 5}, at::kBool);
   valid[0][0] = false;
@@ -163,8 +174,10 @@ TEST(Blocks, AttentionWithGroupedHeadsAndCausalMask) {
 }
 
 // --- patch embedding and vision towers ---------------------------------------------------------
-at::Tensor patch_embed_reference(const at::Tensor& px, const at::Tensor& w, const at::Tensor& bias, int p) {
-  const int64_t b = px.size(0), c = px.size(1), gh = px.size(2) / p, gw = px.size(3) / p, hid = w.size(0);
+at::Tensor patch_embed_reference(const at::Tensor& px, const at::Tensor& w, const at::Tensor& bias,
+                                 int p) {
+  const int64_t b = px.size(0), c = px.size(1), gh = px.size(2) / p, gw = px.size(3) / p,
+                hid = w.size(0);
   at::Tensor out = at::zeros({b, gh * gw, hid});
   auto pa = px.accessor<float, 4>();
   auto wa = w.accessor<float, 4>();
@@ -175,7 +188,8 @@ at::Tensor patch_embed_reference(const at::Tensor& px, const at::Tensor& w, cons
           double acc = bias.defined() ? bias[o].item<double>() : 0.0;
           for (int64_t ci = 0; ci < c; ++ci)
             for (int y = 0; y < p; ++y)
-              for (int x = 0; x < p; ++x) acc += pa[bi][ci][gy * p + y][gx * p + x] * wa[o][ci][y][x];
+              for (int x = 0; x < p; ++x)
+                acc += pa[bi][ci][gy * p + y][gx * p + x] * wa[o][ci][y][x];
           out[bi][gy * gw + gx][o] = acc;
         }
   return out;
@@ -200,7 +214,8 @@ TEST(Blocks, SiglipEmbeddingsArePatchConvPlusPositions) {
 }
 
 // One pre-LN block written out by hand.
-at::Tensor vit_block_reference(const at::Tensor& x, const torch::OrderedDict<std::string, at::Tensor>& p,
+at::Tensor vit_block_reference(const at::Tensor& x,
+                               const torch::OrderedDict<std::string, at::Tensor>& p,
                                const std::string& pre, int heads, Activation act, double eps,
                                bool dino) {
   auto P = [&](const std::string& n) { return p[pre + n]; };
@@ -219,7 +234,9 @@ at::Tensor vit_block_reference(const at::Tensor& x, const torch::OrderedDict<std
   a = lin(a.transpose(1, 2).reshape({b, t, c}), o);
   if (dino) a = a * P("layer_scale1.lambda1");
   at::Tensor y = x + a;
-  at::Tensor m = lin(activate(lin(layer_norm(y, P(n2 + ".weight"), P(n2 + ".bias"), eps), "mlp.fc1"), act), "mlp.fc2");
+  at::Tensor m =
+      lin(activate(lin(layer_norm(y, P(n2 + ".weight"), P(n2 + ".bias"), eps), "mlp.fc1"), act),
+          "mlp.fc2");
   if (dino) m = m * P("layer_scale2.lambda1");
   return y + m;
 }
@@ -238,17 +255,20 @@ TEST(Blocks, VisionTowersMatchHandWrittenBlocks) {
     EXPECT_EQ(x0.size(1), c.num_patches() + (c.has_cls() ? 1 : 0));
     const std::string pre = dino ? "encoder.layer.0." : "vision_model.encoder.layers.0.";
     expect_close(tower.forward(px),
-                 vit_block_reference(x0, params, pre, c.num_heads, parse_activation(c.hidden_act, ""),
-                                     c.layer_norm_eps, dino),
+                 vit_block_reference(x0, params, pre, c.num_heads,
+                                     parse_activation(c.hidden_act, ""), c.layer_norm_eps, dino),
                  2e-4);
     if (c.arch == VisionArch::kClip) {
       // CLS first, then patches; pre_layrnorm applied to the sum.
       at::Tensor cls = params["vision_model.embeddings.class_embedding"];
       at::Tensor pos = params["vision_model.embeddings.position_embedding.weight"];
-      at::Tensor patches = patch_embed_reference(px, params["vision_model.embeddings.patch_embedding.weight"], {}, 8);
+      at::Tensor patches = patch_embed_reference(
+          px, params["vision_model.embeddings.patch_embedding.weight"], {}, 8);
       at::Tensor raw = at::cat({cls.view({1, 1, -1}), patches}, 1) + pos.unsqueeze(0);
-      expect_close(x0, layer_norm(raw, params["vision_model.pre_layrnorm.weight"],
-                                  params["vision_model.pre_layrnorm.bias"], c.layer_norm_eps), 1e-4);
+      expect_close(x0,
+                   layer_norm(raw, params["vision_model.pre_layrnorm.weight"],
+                              params["vision_model.pre_layrnorm.bias"], c.layer_norm_eps),
+                   1e-4);
     }
   }
 }
@@ -263,8 +283,9 @@ TEST(Blocks, Dinov2InterpolatesItsPositionTable) {
   // Same-size input uses the table as it is (bicubic at scale 1 would be the identity too).
   at::Tensor px = randn({1, 3, 48, 48}, 33);
   at::Tensor pos = tower.named_parameters()["embeddings.position_embeddings"];
-  at::Tensor patches = patch_embed_reference(px, tower.named_parameters()["embeddings.patch_embeddings.projection.weight"],
-                                             tower.named_parameters()["embeddings.patch_embeddings.projection.bias"], 8);
+  at::Tensor patches = patch_embed_reference(
+      px, tower.named_parameters()["embeddings.patch_embeddings.projection.weight"],
+      tower.named_parameters()["embeddings.patch_embeddings.projection.bias"], 8);
   at::Tensor cls = tower.named_parameters()["embeddings.cls_token"];
   expect_close(tower.embeddings(px), at::cat({cls, patches}, 1) + pos, 1e-4);
 }
@@ -273,7 +294,7 @@ TEST(Blocks, FeatureSelectionKeepsAllSiglipPatches) {
   VlmConfig c = vlm_preset("tiny");
   at::Tensor hidden = randn({1, 16, 8}, 41);
   EXPECT_EQ(select_image_features(hidden, c).size(1), 16);  // SigLIP: every patch
-  c.drop_first_patch = true;                                 // TinyLLaVA compatibility
+  c.drop_first_patch = true;                                // TinyLLaVA compatibility
   EXPECT_EQ(select_image_features(hidden, c).size(1), 15);
   EXPECT_EQ(c.image_tokens(), 15);
   c.vision = vision_preset("tiny-clip");

@@ -1,10 +1,11 @@
 // The language models (Phi, Llama, StableLM) against a reference forward composed here from the
 // parameters by name, cached vs uncached forward and generation, batched (left-padded) vs one at
 // a time, stopping rules, the deadline and seeded sampling.
-#include <gtest/gtest.h>
+#include "model/language_model.h"
 
 #include <ATen/ATen.h>
 #include <c10/core/InferenceMode.h>
+#include <gtest/gtest.h>
 
 #include <chrono>
 #include <cmath>
@@ -12,7 +13,6 @@
 #include "model/config.h"
 #include "model/generate.h"
 #include "model/kv_cache.h"
-#include "model/language_model.h"
 #include "model/layers.h"
 
 namespace socnav::model {
@@ -54,7 +54,7 @@ at::Tensor reference_logits(const LanguageModel& lm, const at::Tensor& ids) {
   at::Tensor pos = at::arange(t, at::kDouble).view({t, 1});
   at::Tensor freq = at::pow(c.rope_theta, -at::arange(0, rot, 2, at::kDouble) / rot).view({1, -1});
   at::Tensor ang = (pos * freq).to(at::kFloat);  // (T, rot/2)
-  auto rope = [&](const at::Tensor& x) {        // (1, H, T, D)
+  auto rope = [&](const at::Tensor& x) {         // (1, H, T, D)
     at::Tensor a = x.narrow(-1, 0, rot / 2), b = x.narrow(-1, rot / 2, rot / 2);
     at::Tensor r = at::cat({a * ang.cos() - b * ang.sin(), b * ang.cos() + a * ang.sin()}, -1);
     return rot == d ? r : at::cat({r, x.narrow(-1, rot, d - rot)}, -1);
@@ -117,10 +117,11 @@ TEST_P(EachArch, CachedForwardEqualsUncached) {
   std::vector<at::Tensor> parts;
   // A 5-token prefill, then one token at a time.
   at::Tensor pre = ids.narrow(1, 0, 5);
-  parts.push_back(lm->logits(lm->forward(lm->embed(pre), at::arange(5, at::kLong).view({1, 5}), {}, &cache)));
+  parts.push_back(
+      lm->logits(lm->forward(lm->embed(pre), at::arange(5, at::kLong).view({1, 5}), {}, &cache)));
   for (int64_t i = 5; i < 9; ++i)
-    parts.push_back(lm->logits(lm->forward(lm->embed(ids.narrow(1, i, 1)),
-                                           at::full({1, 1}, i, at::kLong), {}, &cache)));
+    parts.push_back(lm->logits(
+        lm->forward(lm->embed(ids.narrow(1, i, 1)), at::full({1, 1}, i, at::kLong), {}, &cache)));
   EXPECT_EQ(cache.length(), 9);
   expect_close(at::cat(parts, 1), full, 1e-4);
 }
@@ -182,7 +183,8 @@ TEST_P(EachArch, BatchedLeftPaddedEqualsOneByOne) {
   for (int r = 0; r < 3; ++r) EXPECT_EQ(batched[r].tokens, alone[r]) << "row " << r;
 }
 
-INSTANTIATE_TEST_SUITE_P(Lm, EachArch, ::testing::Values("tiny-phi", "tiny-llama", "tiny-stablelm"));
+INSTANTIATE_TEST_SUITE_P(Lm, EachArch,
+                         ::testing::Values("tiny-phi", "tiny-llama", "tiny-stablelm"));
 
 TEST(Generate, StopsAtEosAndExcludesIt) {
   auto lm = tiny_lm("tiny-phi", 10);

@@ -2,14 +2,14 @@
 // action question with a canonical stop sentence, saved with its tokenizer, loaded by
 // `make_policy("esocialnav", ...)` and asked to decide on a frame; plus the fallbacks (no frame,
 // unparseable answer) and the clear error for a missing model folder.
-#include <gtest/gtest.h>
+#include "agents/policies/policy.h"
 
 #include <ATen/ATen.h>
+#include <gtest/gtest.h>
 
 #include <filesystem>
 
 #include "agents/action.h"
-#include "agents/policies/policy.h"
 #include "model/chat_template.h"
 #include "model/config.h"
 #include "model/tokenizer_trainer.h"
@@ -33,8 +33,9 @@ sim::Image frame() {
 // Trains the language model with Adam on one (frame, question, answer) example until greedy
 // decoding reproduces the answer, then saves the checkpoint and tokenizer into `dir`.
 void write_overfitted_model(const fs::path& dir, const std::string& answer, int steps) {
-  std::vector<std::string> corpus = {answer, "What should the robot do?",
-                                     "A chat between a curious user and an artificial intelligence assistant."};
+  std::vector<std::string> corpus = {
+      answer, "What should the robot do?",
+      "A chat between a curious user and an artificial intelligence assistant."};
   model::BpeTrainOptions bo;
   bo.vocab_size = 300;
   auto tok = model::train_bpe(corpus, bo);
@@ -47,8 +48,10 @@ void write_overfitted_model(const fs::path& dir, const std::string& answer, int 
       *tok, model::render_segments(chat, {{"<image>\nWhat should the robot do?", answer, true}}),
       c.image_token_index);
   model::VlmBatch batch;
-  batch.input_ids = at::tensor(std::vector<int64_t>(prompt.ids.begin(), prompt.ids.end())).view({1, -1});
-  batch.labels = at::tensor(std::vector<int64_t>(prompt.labels.begin(), prompt.labels.end())).view({1, -1});
+  batch.input_ids =
+      at::tensor(std::vector<int64_t>(prompt.ids.begin(), prompt.ids.end())).view({1, -1});
+  batch.labels =
+      at::tensor(std::vector<int64_t>(prompt.labels.begin(), prompt.labels.end())).view({1, -1});
   batch.pixel_values = vlm.pixel_values(frame()).unsqueeze(0);
   vlm.train();
   vlm.set_trainable(false, false, /*lm=*/true, false);  // memorising needs the LM only
@@ -78,7 +81,8 @@ struct Fixture {
 };
 
 TEST(EsocialnavPolicy, ParsesTheModelsAnswerIntoTheAction) {
-  const fs::path dir = fs::temp_directory_path() / ("socnav_policy_test_" + std::to_string(::getpid()));
+  const fs::path dir =
+      fs::temp_directory_path() / ("socnav_policy_test_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   const agents::Action stop{agents::Maneuver::kStop, agents::Speed::kNone, ""};
   write_overfitted_model(dir, agents::format_action(stop), 25);
@@ -110,7 +114,8 @@ TEST(EsocialnavPolicy, ParsesTheModelsAnswerIntoTheAction) {
   auto terse = agents::make_policy("esocialnav", spec, f.scenario, options);
   agents::Decision cut = terse->decide({f.snapshot, f.scenario, &im});
   EXPECT_EQ(cut.action, stop);
-  EXPECT_NE(cut.status.find("unparseable answer"), std::string::npos) << cut.status << " / " << cut.text;
+  EXPECT_NE(cut.status.find("unparseable answer"), std::string::npos)
+      << cut.status << " / " << cut.text;
   fs::remove_all(dir);
 }
 

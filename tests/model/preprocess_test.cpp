@@ -59,7 +59,8 @@ sim::Image reference_resize(const sim::Image& im, int w, int h) {
       std::vector<double> row(im.width);
       for (int x = 0; x < im.width; ++x) row[x] = im.pixel(x, y)[c];
       auto r = w == im.width ? row : reference_axis(row, w);
-      for (int x = 0; x < w; ++x) mid.rgb[(static_cast<size_t>(y) * w + x) * 3 + c] = static_cast<uint8_t>(r[x]);
+      for (int x = 0; x < w; ++x)
+        mid.rgb[(static_cast<size_t>(y) * w + x) * 3 + c] = static_cast<uint8_t>(r[x]);
     }
   sim::Image out{w, h, std::vector<uint8_t>(static_cast<size_t>(w) * h * 3)};
   for (int x = 0; x < w; ++x)
@@ -67,7 +68,8 @@ sim::Image reference_resize(const sim::Image& im, int w, int h) {
       std::vector<double> col(im.height);
       for (int y = 0; y < im.height; ++y) col[y] = mid.pixel(x, y)[c];
       auto r = h == im.height ? col : reference_axis(col, h);
-      for (int y = 0; y < h; ++y) out.rgb[(static_cast<size_t>(y) * w + x) * 3 + c] = static_cast<uint8_t>(r[y]);
+      for (int y = 0; y < h; ++y)
+        out.rgb[(static_cast<size_t>(y) * w + x) * 3 + c] = static_cast<uint8_t>(r[y]);
     }
   return out;
 }
@@ -98,8 +100,9 @@ TEST(Preprocess, BicubicMatchesTheReferenceWithinFixedPointRounding) {
 }
 
 TEST(Preprocess, SiglipProcessorResizesExactlyAndNormalises) {
-  ImageProcessorConfig p = default_processor(vision_preset("tiny-siglip"));  // 32 x 32, mean/std 0.5
-  sim::Image im = pattern(50, 20, 2);                                       // aspect not kept
+  ImageProcessorConfig p =
+      default_processor(vision_preset("tiny-siglip"));  // 32 x 32, mean/std 0.5
+  sim::Image im = pattern(50, 20, 2);                   // aspect not kept
   std::vector<float> px = preprocess_image(im, p);
   ASSERT_EQ(px.size(), 3u * 32 * 32);
   sim::Image resized = resize_bicubic(im, 32, 32);
@@ -142,7 +145,8 @@ TEST(Config, ParsesTheRealModelsConfigs) {
       "num_attention_heads": 32, "num_key_value_heads": 32, "partial_rotary_factor": 0.4,
       "hidden_act": "gelu_new", "layer_norm_eps": 1e-05, "max_position_embeddings": 2048,
       "rope_theta": 10000.0, "bos_token_id": 50256, "eos_token_id": 50256, "resid_pdrop": 0.1,
-      "tie_word_embeddings": false, "qk_layernorm": false})"), "phi-2/config.json");
+      "tie_word_embeddings": false, "qk_layernorm": false})"),
+                                 "phi-2/config.json");
   EXPECT_EQ(phi.head_dim, 80);
   EXPECT_EQ(phi.rotary_dim(), 32);
   EXPECT_TRUE(phi.parallel_residual && phi.lm_head_bias && !phi.gated_mlp());
@@ -151,43 +155,54 @@ TEST(Config, ParsesTheRealModelsConfigs) {
       "hidden_size": 2048, "intermediate_size": 5632, "num_hidden_layers": 22,
       "num_attention_heads": 32, "num_key_value_heads": 4, "hidden_act": "silu",
       "rms_norm_eps": 1e-05, "max_position_embeddings": 2048, "rope_scaling": null,
-      "bos_token_id": 1, "eos_token_id": 2, "tie_word_embeddings": false})"), "tinyllama.json");
+      "bos_token_id": 1, "eos_token_id": 2, "tie_word_embeddings": false})"),
+                                   "tinyllama.json");
   EXPECT_EQ(llama.kv_groups(), 8);
   EXPECT_EQ(llama.rotary_dim(), 64);
   EXPECT_TRUE(llama.rms_norm() && !llama.qkv_bias && !llama.lm_head_bias);
-  LmConfig stablelm = parse_lm_config(json::parse(R"({"model_type": "stablelm", "vocab_size": 100352,
+  LmConfig stablelm =
+      parse_lm_config(json::parse(R"({"model_type": "stablelm", "vocab_size": 100352,
       "hidden_size": 2048, "intermediate_size": 5632, "num_hidden_layers": 24,
       "num_attention_heads": 32, "num_key_value_heads": 32, "partial_rotary_factor": 0.25,
       "use_qkv_bias": true, "use_parallel_residual": false, "layer_norm_eps": 1e-05,
-      "hidden_act": "silu", "max_position_embeddings": 4096, "eos_token_id": 100257})"), "stablelm.json");
+      "hidden_act": "silu", "max_position_embeddings": 4096, "eos_token_id": 100257})"),
+                      "stablelm.json");
   EXPECT_EQ(stablelm.rotary_dim(), 16);
-  EXPECT_TRUE(stablelm.qkv_bias && !stablelm.o_bias && !stablelm.rms_norm() && !stablelm.parallel_residual);
+  EXPECT_TRUE(stablelm.qkv_bias && !stablelm.o_bias && !stablelm.rms_norm() &&
+              !stablelm.parallel_residual);
   LmConfig epoch = parse_lm_config(json::parse(R"({"model_type": "stablelm_epoch", "rope_pct": 0.25,
-      "norm_eps": 1e-05, "hidden_size": 64, "num_attention_heads": 4})"), "old.json");
+      "norm_eps": 1e-05, "hidden_size": 64, "num_attention_heads": 4})"),
+                                   "old.json");
   EXPECT_EQ(epoch.rotary_dim(), 4);
 
   VisionConfig siglip = parse_vision_config(json::parse(R"({"model_type": "siglip",
       "vision_config": {"hidden_size": 1152, "image_size": 384, "intermediate_size": 4304,
-      "num_attention_heads": 16, "num_hidden_layers": 27, "patch_size": 14}})"), "siglip.json");
+      "num_attention_heads": 16, "num_hidden_layers": 27, "patch_size": 14}})"),
+                                            "siglip.json");
   EXPECT_EQ(siglip.arch, VisionArch::kSiglip);
   EXPECT_EQ(siglip.num_patches(), 729);
   EXPECT_EQ(siglip.hidden_act, "gelu_pytorch_tanh");
   VisionConfig clip = parse_vision_config(json::parse(R"({"model_type": "clip_vision_model",
       "hidden_size": 1024, "image_size": 336, "intermediate_size": 4096,
-      "num_attention_heads": 16, "num_hidden_layers": 24, "patch_size": 14})"), "clip.json");
+      "num_attention_heads": 16, "num_hidden_layers": 24, "patch_size": 14})"),
+                                          "clip.json");
   EXPECT_EQ(clip.num_positions(), 577);
   EXPECT_EQ(clip.hidden_act, "quick_gelu");
-  VisionConfig dino = parse_vision_config(json::parse(R"({"model_type": "dinov2", "hidden_size": 1024,
+  VisionConfig dino =
+      parse_vision_config(json::parse(R"({"model_type": "dinov2", "hidden_size": 1024,
       "image_size": 518, "mlp_ratio": 4, "num_attention_heads": 16, "num_hidden_layers": 24,
-      "patch_size": 14, "layerscale_value": 1.0})"), "dinov2.json");
+      "patch_size": 14, "layerscale_value": 1.0})"),
+                          "dinov2.json");
   EXPECT_EQ(dino.intermediate_size, 4096);
   EXPECT_EQ(dino.num_positions(), 37 * 37 + 1);
   EXPECT_EQ(default_processor(dino).crop_height, 224);  // 16 x 16 patches after interpolation
 
   // The whole TinyLLaVA config: paper's best configuration.
-  json top = {{"connector_type", "mlp2x_gelu"}, {"vision_feature_layer", -2},
+  json top = {{"connector_type", "mlp2x_gelu"},
+              {"vision_feature_layer", -2},
               {"vision_feature_select_strategy", "patch"},
-              {"text_config", to_json(phi)}, {"vision_config", to_json(siglip)}};
+              {"text_config", to_json(phi)},
+              {"vision_config", to_json(siglip)}};
   VlmConfig vlm = parse_vlm_config(top, "config.json");
   EXPECT_EQ(vlm.image_tokens(), 729);  // all patches, not TinyLLaVA's 728
   EXPECT_EQ(vlm.layers_to_run(), 26);
@@ -209,13 +224,22 @@ TEST(Config, BrokenConfigsNameFileAndKey) {
     }
     return std::string("no error");
   };
-  EXPECT_NE(message(R"({"model_type": "phi", "hidden_size": "big"})").find("cfg.json: key \"hidden_size\": expected an integer"), std::string::npos);
-  EXPECT_NE(message(R"({"model_type": "mamba"})").find("\"mamba\" is not supported"), std::string::npos);
-  EXPECT_NE(message(R"({"model_type": "llama", "rope_scaling": {"type": "linear", "factor": 2}})").find("rope_scaling"), std::string::npos);
-  EXPECT_NE(message(R"({"model_type": "phi", "hidden_size": 60, "num_attention_heads": 7})").find("not a multiple"), std::string::npos);
-  EXPECT_NE(message(R"({"model_type": "phi", "num_hidden_layers": 0})").find("expected > 0"), std::string::npos);
+  EXPECT_NE(message(R"({"model_type": "phi", "hidden_size": "big"})")
+                .find("cfg.json: key \"hidden_size\": expected an integer"),
+            std::string::npos);
+  EXPECT_NE(message(R"({"model_type": "mamba"})").find("\"mamba\" is not supported"),
+            std::string::npos);
+  EXPECT_NE(message(R"({"model_type": "llama", "rope_scaling": {"type": "linear", "factor": 2}})")
+                .find("rope_scaling"),
+            std::string::npos);
+  EXPECT_NE(message(R"({"model_type": "phi", "hidden_size": 60, "num_attention_heads": 7})")
+                .find("not a multiple"),
+            std::string::npos);
+  EXPECT_NE(message(R"({"model_type": "phi", "num_hidden_layers": 0})").find("expected > 0"),
+            std::string::npos);
   EXPECT_THROW(parse_vision_config(json::parse(R"({"model_type": "vit"})"), "v.json"), InputError);
-  json top = {{"text_config", to_json(lm_preset("tiny-phi"))}, {"vision_config", to_json(vision_preset("tiny-siglip"))},
+  json top = {{"text_config", to_json(lm_preset("tiny-phi"))},
+              {"vision_config", to_json(vision_preset("tiny-siglip"))},
               {"vision_feature_layer", -9}};
   EXPECT_THROW(parse_vlm_config(top, "top.json"), InputError);
   top.erase("vision_feature_layer");

@@ -2,9 +2,10 @@
 // (merged == unmerged, PEFT folders), checkpoints in the Hugging Face / TinyLLaVA layout written
 // by the test and loaded through the real loader, broken checkpoints, and the torch-free
 // EsocialnavModel end to end.
-#include <gtest/gtest.h>
+#include "model/vlm.h"
 
 #include <ATen/ATen.h>
+#include <gtest/gtest.h>
 
 #include <filesystem>
 #include <fstream>
@@ -20,7 +21,6 @@
 #include "model/safetensors.h"
 #include "model/tokenizer_trainer.h"
 #include "model/vision.h"
-#include "model/vlm.h"
 #include "sim/core/input_error.h"
 
 namespace socnav::model {
@@ -35,7 +35,8 @@ void expect_close(const at::Tensor& a, const at::Tensor& b, double tol) {
 }
 
 fs::path temp_dir(const std::string& name) {
-  fs::path p = fs::temp_directory_path() / ("socnav_model_test_" + name + "_" + std::to_string(::getpid()));
+  fs::path p =
+      fs::temp_directory_path() / ("socnav_model_test_" + name + "_" + std::to_string(::getpid()));
   fs::remove_all(p);
   fs::create_directories(p);
   return p;
@@ -80,7 +81,8 @@ VlmBatch tiny_batch(const Vlm& vlm) {
   // Row 0: 2 tokens, image, 3 tokens. Row 1: 1 token, image, 4 tokens (last one padding).
   b.input_ids = at::tensor({5, 6, img, 7, 8, 9, 10, img, 11, 12, 13, 0}, at::kLong).view({2, 6});
   b.attention_mask = at::tensor({1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 0}, at::kLong).view({2, 6});
-  b.labels = at::tensor({-100, -100, -100, 7, 8, 9, -100, -100, 11, 12, 13, -100}, at::kLong).view({2, 6});
+  b.labels =
+      at::tensor({-100, -100, -100, 7, 8, 9, -100, -100, 11, 12, 13, -100}, at::kLong).view({2, 6});
   b.pixel_values = random_pixels(2, vlm.config().processor.out_height(), 3);
   return b;
 }
@@ -100,11 +102,15 @@ TEST(Vlm, ForwardSplicesImageTokensAtThePlaceholder) {
 
   // Row 0 by hand: embed, splice, run the LM alone.
   const LanguageModel& lm = vlm.language_model();
-  at::Tensor feats = vlm.projector().forward(vlm.vision_tower().forward(batch.pixel_values.narrow(0, 0, 1)));
+  at::Tensor feats =
+      vlm.projector().forward(vlm.vision_tower().forward(batch.pixel_values.narrow(0, 0, 1)));
   at::Tensor embeds = at::cat({lm.embed(at::tensor({5, 6}, at::kLong)), feats[0],
-                               lm.embed(at::tensor({7, 8, 9}, at::kLong))}, 0).unsqueeze(0);
+                               lm.embed(at::tensor({7, 8, 9}, at::kLong))},
+                              0)
+                          .unsqueeze(0);
   const int64_t t = embeds.size(1);
-  at::Tensor logits = lm.logits(lm.forward(embeds, at::arange(t, at::kLong).view({1, t}), {}, nullptr));
+  at::Tensor logits =
+      lm.logits(lm.forward(embeds, at::arange(t, at::kLong).view({1, t}), {}, nullptr));
   expect_close(out.logits[0].unsqueeze(0), logits, 1e-4);
   // The loss is the mean NLL of the labelled next tokens.
   at::Tensor logp = at::log_softmax(out.logits, -1);
@@ -239,7 +245,8 @@ TEST(Vlm, LoadsAHuggingFaceLayoutCheckpointNameForName) {
   size_t matched = 0;
   for (const auto& [name, t] : ck.tensors) {
     if (!params.contains(name)) {
-      EXPECT_TRUE(name.find("layers.2.") != std::string::npos || name.find("post_layernorm") != std::string::npos)
+      EXPECT_TRUE(name.find("layers.2.") != std::string::npos ||
+                  name.find("post_layernorm") != std::string::npos)
           << name << " was not loaded";
       continue;
     }
@@ -272,7 +279,8 @@ TEST(Vlm, SaveCheckpointRoundTripsF32ExactlyAndF16Closely) {
   EXPECT_TRUE(Vlm::load(dir.string())->forward(batch).logits.equal(expected));
   fs::path dir16 = temp_dir("save16");
   vlm.save_checkpoint(dir16.string(), save_as(at::kHalf));
-  EXPECT_LT(fs::file_size(dir16 / "model.safetensors"), fs::file_size(dir / "model.safetensors") * 0.6);
+  EXPECT_LT(fs::file_size(dir16 / "model.safetensors"),
+            fs::file_size(dir / "model.safetensors") * 0.6);
   expect_close(Vlm::load(dir16.string())->forward(batch).logits, expected, 5e-2);
 }
 
@@ -316,11 +324,16 @@ TEST(Vlm, BrokenCheckpointsNameTheTensor) {
     }
     return std::string("no error");
   };
-  std::string missing = message(write_hf_checkpoint("missing", 9, "language_model.model.layers.0.self_attn.dense.bias").dir);
-  EXPECT_NE(missing.find("tensor language_model.model.layers.0.self_attn.dense.bias: missing"), std::string::npos) << missing;
+  std::string missing = message(
+      write_hf_checkpoint("missing", 9, "language_model.model.layers.0.self_attn.dense.bias").dir);
+  EXPECT_NE(missing.find("tensor language_model.model.layers.0.self_attn.dense.bias: missing"),
+            std::string::npos)
+      << missing;
   std::string shape = message(write_hf_checkpoint("shape", 10, "", true).dir);
-  EXPECT_NE(shape.find("model.safetensors: tensor language_model.model.layers.1.mlp.fc1.weight: expected shape [128, 64], got [129, 64]"),
-            std::string::npos) << shape;
+  EXPECT_NE(shape.find("model.safetensors: tensor language_model.model.layers.1.mlp.fc1.weight: "
+                       "expected shape [128, 64], got [129, 64]"),
+            std::string::npos)
+      << shape;
   HfCheckpoint bad_config = write_hf_checkpoint("badcfg", 11);
   std::ofstream(bad_config.dir / "config.json")
       << R"({"text_config": {"model_type": "gpt2"}, "vision_config": {"model_type": "siglip_vision_model"}})";
@@ -344,7 +357,8 @@ TEST(Vlm, LoraMergedEqualsUnmergedAndRoundTripsAsPeft) {
   // B starts at zero: adding an adapter changes nothing until it trains.
   EXPECT_TRUE(vlm.forward(batch).logits.equal(base));
   for (auto& p : vlm.lora_parameters())
-    if (p.size(1) == 4) p.copy_(at::randn(p.sizes(), at::detail::createCPUGenerator(p.size(0))) * 0.2);
+    if (p.size(1) == 4)
+      p.copy_(at::randn(p.sizes(), at::detail::createCPUGenerator(p.size(0))) * 0.2);
   vlm.eval();  // no dropout
   at::Tensor adapted = vlm.forward(batch).logits;
   EXPECT_GT((adapted - base).abs().max().item<double>(), 1e-3);
@@ -357,14 +371,16 @@ TEST(Vlm, LoraMergedEqualsUnmergedAndRoundTripsAsPeft) {
   vlm.save_checkpoint(dir.string());
   ASSERT_TRUE(fs::exists(dir / "adapter_config.json"));
   auto adapter = SafetensorsFile::open((dir / "adapter_model.safetensors").string());
-  EXPECT_TRUE(adapter->has("base_model.model.language_model.model.layers.0.self_attn.q_proj.lora_A.weight"));
+  EXPECT_TRUE(adapter->has(
+      "base_model.model.language_model.model.layers.0.self_attn.q_proj.lora_A.weight"));
   EXPECT_TRUE(adapter->has("base_model.model.language_model.model.layers.1.mlp.fc2.lora_B.weight"));
   json cfg = json::parse(std::ifstream(dir / "adapter_config.json"));
   EXPECT_EQ(cfg["peft_type"], "LORA");
   EXPECT_EQ(cfg["r"], 4);
   // The base file holds base weights only; the adapter is applied (and merged) on load.
   expect_close(Vlm::load(dir.string())->forward(batch).logits, adapted, 1e-4);
-  expect_close(Vlm::load(dir.string(), load_with(true, false))->forward(batch).logits, adapted, 1e-4);
+  expect_close(Vlm::load(dir.string(), load_with(true, false))->forward(batch).logits, adapted,
+               1e-4);
   // (merge + unmerge above rounded the base weights by ~1 ulp: close, not bit-equal)
   expect_close(Vlm::load(dir.string(), load_with(false, true))->forward(batch).logits, base, 1e-4);
   // Saved merged: no adapter files, same outputs.
@@ -386,7 +402,9 @@ TEST(Vlm, BrokenAdaptersAreClearErrors) {
     Vlm::load(dir.string());
     FAIL() << "expected an error";
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("lora_A.weight: expected shape [8, 64], got [4, 64]"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("lora_A.weight: expected shape [8, 64], got [4, 64]"),
+              std::string::npos)
+        << e.what();
   }
   cfg["r"] = 4;
   cfg["use_dora"] = true;
@@ -402,7 +420,8 @@ TEST(Vlm, BatchedGenerationMatchesSinglePrompts) {
   Vlm vlm(vlm_preset("tiny"), 16);
   const int img = vlm.config().image_token_index;
   at::Tensor px = random_pixels(2, 32, 17);
-  std::vector<VlmPrompt> prompts = {{{5, 6, img, 7, 8}, px[0]}, {{9, img, 10}, px[1]}, {{11, 12, 13}, {}}};
+  std::vector<VlmPrompt> prompts = {
+      {{5, 6, img, 7, 8}, px[0]}, {{9, img, 10}, px[1]}, {{11, 12, 13}, {}}};
   GenerationOptions opt;
   opt.max_new_tokens = 5;
   auto batched = vlm.generate(prompts, opt);
@@ -438,22 +457,26 @@ TEST(Esocialnav, AnswersFromAFolderAndReusesTheCache) {
   AskTimings t1, t2;
   std::string a1 = model->ask(frame, {"What should the robot do?"}, opt, &t1);
   std::string a2 = model->ask(frame, {"What should the robot do?"}, opt, &t2);
-  EXPECT_EQ(a1, a2);  // greedy and the cached prefix change nothing
+  EXPECT_EQ(a1, a2);                              // greedy and the cached prefix change nothing
   EXPECT_GT(t1.prompt_tokens, t2.prompt_tokens);  // the second call skipped the system prompt
   EXPECT_EQ(t1.generated_tokens, 6);  // random weights never say eos in 6 tokens (well, rarely)
   EXPECT_GT(t1.image_ms, 0);
   // Same answer as plain generation from the training tokenisation of the rendered prompt.
-  TokenizedPrompt prompt = tokenize_prompt(*tok, render_question(chat_template("phi"), "What should the robot do?"),
-                                           vlm.config().image_token_index);
+  TokenizedPrompt prompt =
+      tokenize_prompt(*tok, render_question(chat_template("phi"), "What should the robot do?"),
+                      vlm.config().image_token_index);
   auto plain = vlm.generate({{prompt.ids, vlm.pixel_values(frame)}}, opt)[0].tokens;
   std::string expected = tok->decode(plain, true);
   expected = expected.substr(expected.find_first_not_of(' '));
   EXPECT_EQ(a1, expected);
   // A dialog's last answer equals asking the whole dialog fresh (no cache state leaks).
-  auto dialog = model->ask_dialog(frame, {"What do you perceive from the image?", "What should the robot do?"}, opt);
+  auto dialog = model->ask_dialog(
+      frame, {"What do you perceive from the image?", "What should the robot do?"}, opt);
   ASSERT_EQ(dialog.size(), 2u);
   auto fresh = EsocialnavModel::load(dir.string(), one_thread());
-  EXPECT_EQ(fresh->ask_dialog(frame, {"What do you perceive from the image?", "What should the robot do?"}, opt), dialog);
+  EXPECT_EQ(fresh->ask_dialog(
+                frame, {"What do you perceive from the image?", "What should the robot do?"}, opt),
+            dialog);
   EXPECT_NE(model->describe().find("siglip_vision_model"), std::string::npos);
   // A missing folder is an InputError naming it.
   EXPECT_THROW(EsocialnavModel::load((dir / "nope").string()), InputError);
