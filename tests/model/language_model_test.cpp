@@ -4,6 +4,7 @@
 #include "model/language_model.h"
 
 #include <ATen/ATen.h>
+#include <ATen/Parallel.h>
 #include <c10/core/InferenceMode.h>
 #include <gtest/gtest.h>
 
@@ -252,6 +253,22 @@ TEST(Generate, SamplingIsSeededAndTopPCuts) {
   for (double u : {0.0, 0.3, 0.999}) EXPECT_EQ(pick_token(logits, 1.0, 0.5, u), 7);
   EXPECT_NE(pick_token(logits, 1.0, 1.0, 0.999), 7);  // without the cut the tail is reachable
   EXPECT_EQ(pick_token(logits, 0.0, 1.0, 0.999), 7);  // greedy
+}
+
+TEST(Generate, SameTokensForAnyThreadCount) {
+  auto lm = tiny_lm("tiny-phi", 19);
+  at::Tensor ids = some_ids(40, 20);
+  GenerationOptions opt;
+  opt.max_new_tokens = 12;
+  auto run = [&](int threads) {
+    at::set_num_threads(threads);
+    KvCache cache = lm->make_cache(1, 64);
+    return generate(*lm, lm->embed(ids).detach(), {}, cache, opt, -1)[0].tokens;
+  };
+  const int before = at::get_num_threads();
+  auto one = run(1), two = run(2);
+  at::set_num_threads(before);
+  EXPECT_EQ(one, two);
 }
 
 TEST(Generate, TiedEmbeddingsShareTheTable) {
