@@ -96,6 +96,9 @@ CommandRegistrar reg("dataset", [](CLI::App& app) -> std::function<int()> {
       ->capture_default_str();
   cmd->add_option("--max-per-episode", o.max_per_episode, "Frames per episode at most")
       ->capture_default_str();
+  cmd->add_option("--max-action-share", o.max_action_share,
+                  "No action gets more than this share of the frames (1 = no cap)")
+      ->capture_default_str();
   cmd->add_option("--teacher", o.teacher, "Policy that labels the action (default: oracle if built, else goal-straight)");
   cmd->add_option("--dpo", args->dpo, "DPO pairs for the 'action' question or 'all' questions")
       ->capture_default_str();

@@ -1,6 +1,7 @@
 #include "sim/dataset/exporter.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <set>
@@ -83,6 +84,8 @@ ExportSummary export_dataset(const scenarios::Suite& suite, const ExportOptions&
   if (!(o.split >= 0.0 && o.split <= 1.0)) throw std::invalid_argument("--split must be in [0, 1]");
   if (o.stride < 1 || o.max_per_episode < 1 || o.skip_decisions < 0)
     throw std::invalid_argument("stride and max-per-episode must be >= 1, skip >= 0");
+  if (!(o.max_action_share > 0.0 && o.max_action_share <= 1.0))
+    throw std::invalid_argument("--max-action-share must be in (0, 1]");
   if (!render) throw std::invalid_argument("no renderer is built in: cannot draw dataset frames");
   const std::vector<EpisodeSlot> slots = unique_slots(suite);
   if (slots.empty()) throw std::invalid_argument("the suite has no episodes");
@@ -95,6 +98,8 @@ ExportSummary export_dataset(const scenarios::Suite& suite, const ExportOptions&
   std::string eval_lines, sample_lines;
   bool used_ids = false, used_geometry = false;
   long index = 0;
+  const long per_action_cap = std::max(
+      1L, static_cast<long>(std::floor(o.max_action_share * static_cast<double>(o.samples) + 1e-9)));
   const std::uint64_t wording_base = derive_seed(o.seed, "dataset/wording");
   const std::uint64_t dpo_base = derive_seed(o.seed, "dataset/dpo");
 
@@ -118,6 +123,7 @@ ExportSummary export_dataset(const scenarios::Suite& suite, const ExportOptions&
         const long k = decision++;
         if (k < o.skip_decisions || (k - o.skip_decisions) % o.stride != 0) return;
         if (taken >= o.max_per_episode || index >= o.samples) return;
+        if (summary.action_counts[agents::format_action(dec.action)] >= per_action_cap) return;
         DatasetFrame frame = render(snap, scenario);
         std::vector<VisiblePerson> visible;
         if (frame.person_pixels) {
@@ -212,6 +218,7 @@ ExportSummary export_dataset(const scenarios::Suite& suite, const ExportOptions&
                    {"visibility", summary.visibility_source},
                    {"stride", o.stride},
                    {"max_per_episode", o.max_per_episode},
+                   {"max_action_share", o.max_action_share},
                    {"questions", questions},
                    {"action_counts", counts},
                    {"socnav_version", socnav_version()}};

@@ -45,6 +45,9 @@ struct ExportOptions {
   int skip_decisions = 0;     // decisions skipped at the start of every episode
   int max_per_episode = 12;   // frames taken from one episode at most
   int max_rounds = 1000;      // passes over the suite's episodes before giving up
+  double max_action_share = 1.0;  // no teacher action gets more than this share of `samples`
+                                  // frames; decisions over the cap are skipped (the teacher's
+                                  // actions are very unbalanced: mostly "continue forward")
   std::string teacher;        // policy that labels the action; "" = oracle when registered,
                               // else goal-straight
   DpoScope dpo_scope = DpoScope::kAction;

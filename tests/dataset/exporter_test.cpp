@@ -171,5 +171,35 @@ TEST(Exporter, BadOptionsAreRejected) {
   fs::remove_all(dir);
 }
 
+TEST(Exporter, ActionShareCapBalancesTheTeachersActions) {
+  // The oracle mostly says "continue forward"; with a cap of 0.5 no action may fill more than 6
+  // of the 12 frames, and the cap must actually have bitten (the uncapped export is lopsided).
+  const std::string dir = ::testing::TempDir() + "/socnav_dataset_cap";
+  fs::remove_all(dir);
+  ExportOptions o = options(dir);
+  o.teacher = "oracle";
+  o.stride = 1;
+  o.max_per_episode = 12;
+  ExportSummary uncapped = export_dataset(frontal_suite(6), o, blocks);
+  long most = 0;
+  for (const auto& [action, n] : uncapped.action_counts) most = std::max(most, n);
+  ASSERT_GT(most, 6) << "the uncapped frames are already balanced: the test proves nothing";
+
+  fs::remove_all(dir);
+  o.max_action_share = 0.5;
+  ExportSummary capped = export_dataset(frontal_suite(6), o, blocks);
+  long total = 0;
+  for (const auto& [action, n] : capped.action_counts) {
+    EXPECT_LE(n, 6) << action;
+    total += n;
+  }
+  EXPECT_EQ(total, 12);
+  EXPECT_EQ(nlohmann::json::parse(slurp(fs::path(dir) / "dataset.json"))["max_action_share"], 0.5);
+
+  o.max_action_share = 0.0;
+  EXPECT_THROW(export_dataset(frontal_suite(1), o, blocks), std::invalid_argument);
+  fs::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace socnav::sim::dataset
