@@ -80,7 +80,15 @@ nlohmann::json with_timings(nlohmann::json j, const EpisodeResult& result) {
   for (const auto& [stage, ms] : result.profile.total_ms) {
     stages[stage] = {{"total_ms", ms}, {"calls", result.profile.calls.at(stage)}};
   }
-  j["timings"] = {{"wall_ms", result.wall_ms}, {"stages", stages}};
+  // Per decision: what the policy measured (model: image/prefill/decode ms and token counts)
+  // and the planner's ms, in the order of j["decisions"].
+  nlohmann::json decisions = nlohmann::json::array();
+  for (const auto& d : result.log.decisions) {
+    nlohmann::json one = {{"t", d.t}};
+    for (const auto& [name, value] : d.timings_ms) one[name] = value;
+    decisions.push_back(one);
+  }
+  j["timings"] = {{"wall_ms", result.wall_ms}, {"stages", stages}, {"decisions", decisions}};
   j["versions"] = {{"socnav", socnav_version()},
                    {"box2d", std::to_string(b2_version.major) + "." +
                                  std::to_string(b2_version.minor) + "." +

@@ -21,6 +21,7 @@
 #include "model/image_preprocess.h"
 #include "model/language_model.h"
 #include "model/layers.h"
+#include "model/runtime.h"
 #include "model/safetensors.h"
 #include "model/tokenizer.h"
 #include "model/tokenizer_trainer.h"
@@ -486,7 +487,7 @@ StageResult train_tokenizer(const TrainConfig& c, const RunOptions& o) {
 }
 
 StageResult train_foundation(const TrainConfig& c, const RunOptions& o) {
-  torch::set_num_threads(c.threads);
+  configure_cpu_runtime(c.threads);
   const fs::path dir = fs::path(c.out) / "foundation";
   if (stage_done(dir, o.restart)) return skipped("foundation", dir, o);
   const auto t0 = Clock::now();
@@ -625,7 +626,7 @@ void copy_tokenizer(const TrainConfig& c, const fs::path& dir) {
 }  // namespace
 
 StageResult train_sft(const TrainConfig& c, const RunOptions& o) {
-  torch::set_num_threads(c.threads);
+  configure_cpu_runtime(c.threads);
   const SftSettings& s = c.sft;
   const fs::path dir = fs::path(c.out) / sft_dir_name(s.variant);
   if (stage_done(dir, o.restart)) return skipped("sft", dir, o);
@@ -716,7 +717,7 @@ StageResult train_sft(const TrainConfig& c, const RunOptions& o) {
 }
 
 StageResult train_dpo(const TrainConfig& c, const RunOptions& o) {
-  torch::set_num_threads(c.threads);
+  configure_cpu_runtime(c.threads);
   const DpoSettings& d = c.dpo;
   const fs::path dir = fs::path(c.out) / dpo_dir_name(d);
   if (stage_done(dir, o.restart)) return skipped("dpo", dir, o);

@@ -32,6 +32,8 @@ struct RunArgs {
 
 int run(const RunArgs& a) {
   eval::metric_profile(a.metrics_profile);  // unknown names fail before the episode runs
+  if (std::filesystem::exists(a.out) && !std::filesystem::is_directory(a.out))
+    throw UsageError("--out " + a.out + ": exists and is not a folder");
   scenarios::Scenario scenario = scenarios::load_scenario(a.scenario);
   sim::RunOptions options;
   options.policy = a.policy;

@@ -7,6 +7,8 @@
 #include <filesystem>
 #include <fstream>
 
+#include <nlohmann/json.hpp>
+
 #include "render/ego_renderer.h"
 #include "render/image_io.h"
 
@@ -78,6 +80,15 @@ TEST(CliRender, RunWritesVideoAndDecisionFrames) {
   sim::Image first = read_video_frame(d + "/episode.mp4", 0);
   EXPECT_EQ(first.width, 2 * 384);  // camera and top-down side by side
   EXPECT_EQ(first.height, 384);
+  // episode.json: one timing entry per decision, beside the decisions themselves.
+  std::ifstream episode_file(d + "/episode.json");
+  auto episode = nlohmann::json::parse(episode_file);
+  ASSERT_EQ(episode["decisions"].size(), 6u);
+  ASSERT_EQ(episode["timings"]["decisions"].size(), 6u);
+  EXPECT_EQ(episode["timings"]["decisions"][1]["t"], 0.5);
+  EXPECT_TRUE(episode["timings"]["decisions"][1].contains("plan"));
+  // --out naming an existing file is bad input (exit 2), not a crash after the episode ran.
+  EXPECT_EQ(socnav("run " + kFrontal + " --max-time 1 --out " + d + "/episode.json"), 2);
 
   auto physics = temp_dir("run_physics");
   ASSERT_EQ(socnav("run " + kFrontal + " --max-time 1 --out " + physics.string() +
