@@ -8,27 +8,15 @@
 #include "model/checkpoint.h"
 #include "model/safetensors.h"
 #include "sim/core/input_error.h"
+#include "tests/model_io/scratch_dir_test.h"
 
 namespace socnav::model {
 namespace {
 
 namespace fs = std::filesystem;
 
-class CheckpointTest : public ::testing::Test {
+class CheckpointTest : public ScratchDirTest {
  protected:
-  void SetUp() override {
-    root_ = fs::temp_directory_path() /
-            ("socnav_ckpt_" + std::to_string(::getpid()) + "_" +
-             ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::create_directories(root_);
-  }
-  void TearDown() override { fs::remove_all(root_); }
-  std::string file(const std::string& rel, const std::string& text) {
-    fs::path p = root_ / rel;
-    fs::create_directories(p.parent_path());
-    std::ofstream(p, std::ios::binary) << text;
-    return p.string();
-  }
   std::string weights(const std::string& rel,
                       const std::vector<std::pair<std::string, torch::Tensor>>& tensors) {
     fs::path p = root_ / rel;
@@ -36,29 +24,17 @@ class CheckpointTest : public ::testing::Test {
     save_safetensors(p.string(), tensors);
     return p.string();
   }
-  template <class F>
-  void expect_input_error(F&& fn, const std::vector<std::string>& fragments) {
-    try {
-      fn();
-      FAIL() << "expected InputError";
-    } catch (const InputError& e) {
-      for (const auto& f : fragments)
-        EXPECT_NE(std::string(e.what()).find(f), std::string::npos)
-            << "message '" << e.what() << "' lacks '" << f << "'";
-    }
-  }
   std::string dir() const { return root_.string(); }
-  fs::path root_;
 };
 
 TEST_F(CheckpointTest, MergedLayout) {
-  file("config.json", R"({"model_type": "tinyllava", "conv_version": "phi"})");
+  write("config.json", R"({"model_type": "tinyllava", "conv_version": "phi"})");
   weights("model.safetensors", {{"language_model.lm_head.weight", torch::zeros({4, 2})},
                                 {"connector._connector.0.weight", torch::ones({2, 3})}});
-  file("tokenizer.json", "{}");
-  file("tokenizer_config.json", "{}");
-  file("preprocessor_config.json", "{}");
-  file("generation_config.json", "{}");
+  write("tokenizer.json", "{}");
+  write("tokenizer_config.json", "{}");
+  write("preprocessor_config.json", "{}");
+  write("generation_config.json", "{}");
   CheckpointLayout c = find_checkpoint(dir());
   EXPECT_EQ(c.kind, CheckpointLayout::Kind::kMerged);
   EXPECT_EQ(c.top.config["conv_version"], "phi");
@@ -76,11 +52,11 @@ TEST_F(CheckpointTest, MergedLayout) {
 }
 
 TEST_F(CheckpointTest, ShardedIndex) {
-  file("config.json", "{}");
+  write("config.json", "{}");
   weights("model-00002-of-00002.safetensors", {{"b", torch::ones({2})}});
   weights("model-00001-of-00002.safetensors", {{"a", torch::ones({1})}, {"c", torch::ones({3})}});
   weights("stray.safetensors", {{"z", torch::ones({1})}});  // not in the index: ignored
-  file("model.safetensors.index.json",
+  write("model.safetensors.index.json",
        R"({"metadata": {"total_size": 24}, "weight_map": {"b": "model-00002-of-00002.safetensors",
           "a": "model-00001-of-00002.safetensors", "c": "model-00001-of-00002.safetensors"}})");
   CheckpointLayout c = find_checkpoint(dir());
@@ -95,21 +71,21 @@ TEST_F(CheckpointTest, ShardedIndex) {
   fs::remove(root_ / "model-00002-of-00002.safetensors");
   expect_input_error([&] { find_checkpoint(dir()); },
                      {"model.safetensors.index.json", "shard 'model-00002-of-00002.safetensors' is missing"});
-  file("model.safetensors.index.json", "{\"weight_map\": [1, 2]}");
+  write("model.safetensors.index.json", "{\"weight_map\": [1, 2]}");
   expect_input_error([&] { find_checkpoint(dir()); }, {"index.json", "weight_map"});
-  file("model.safetensors.index.json", "{\"weight_map\": {\"a\": \"../x.safetensors\"}}");
+  write("model.safetensors.index.json", "{\"weight_map\": {\"a\": \"../x.safetensors\"}}");
   expect_input_error([&] { find_checkpoint(dir()); }, {"same folder"});
-  file("model.safetensors.index.json", "{\n\"weight_map\": {\n\"a\" 1}}");
+  write("model.safetensors.index.json", "{\n\"weight_map\": {\n\"a\" 1}}");
   expect_input_error([&] { find_checkpoint(dir()); }, {"index.json:3:", "not valid JSON"});
 }
 
 TEST_F(CheckpointTest, SubfolderLayoutWithMergedNames) {
-  file("config.json", R"({"model_type": "tinyllava"})");
-  file("language_model/config.json", R"({"model_type": "phi"})");
+  write("config.json", R"({"model_type": "tinyllava"})");
+  write("language_model/config.json", R"({"model_type": "phi"})");
   weights("language_model/model.safetensors", {{"model.embed_tokens.weight", torch::zeros({8, 4})}});
-  file("language_model/tokenizer.json", "{}");
-  file("vision_tower/config.json", R"({"model_type": "siglip_vision_model"})");
-  file("vision_tower/preprocessor_config.json", "{}");
+  write("language_model/tokenizer.json", "{}");
+  write("vision_tower/config.json", R"({"model_type": "siglip_vision_model"})");
+  write("vision_tower/preprocessor_config.json", "{}");
   weights("vision_tower/model.safetensors", {{"vision_model.post_layernorm.weight", torch::ones({4})}});
   weights("connector/model.safetensors", {{"_connector.0.weight", torch::ones({4, 4})}});
   CheckpointLayout c = find_checkpoint(dir());
@@ -129,16 +105,16 @@ TEST_F(CheckpointTest, SubfolderLayoutWithMergedNames) {
 
   // A part with only pickled weights is refused, never unpickled.
   fs::remove(root_ / "connector/model.safetensors");
-  file("connector/pytorch_model.bin", "PK...");
+  write("connector/pytorch_model.bin", "PK...");
   expect_input_error([&] { find_checkpoint(dir()); }, {"pytorch_model.bin", "pickled weights"});
   fs::remove(root_ / "connector/pytorch_model.bin");
   expect_input_error([&] { find_checkpoint(dir()); }, {"connector", "no *.safetensors"});
 }
 
 TEST_F(CheckpointTest, PeftAdapterInRootOrSubfolder) {
-  file("config.json", "{}");
+  write("config.json", "{}");
   weights("model.safetensors", {{"w", torch::ones({1})}});
-  file("adapter/adapter_config.json", R"({"peft_type": "LORA", "r": 8, "lora_alpha": 16})");
+  write("adapter/adapter_config.json", R"({"peft_type": "LORA", "r": 8, "lora_alpha": 16})");
   weights("adapter/adapter_model.safetensors", {{"base_model.model.x.lora_A.weight", torch::ones({8, 2})}});
   CheckpointLayout c = find_checkpoint(dir());
   ASSERT_TRUE(c.adapter.has_value());
@@ -148,14 +124,14 @@ TEST_F(CheckpointTest, PeftAdapterInRootOrSubfolder) {
   // The adapter's weights are not model weights.
   EXPECT_EQ(c.weight_files().size(), 1u);
 
-  file("adapter_config.json", R"({"peft_type": "LORA", "r": 4})");
+  write("adapter_config.json", R"({"peft_type": "LORA", "r": 4})");
   weights("adapter_model.safetensors", {{"base_model.model.y.lora_A.weight", torch::ones({4, 2})}});
   c = find_checkpoint(dir());
   EXPECT_EQ(c.adapter->config["r"], 4);  // the root's adapter wins
   EXPECT_EQ(c.top.weights.size(), 1u);   // adapter_model.safetensors is not a model weight file
 
   fs::remove(root_ / "adapter_model.safetensors");
-  file("adapter_model.bin", "pickle");
+  write("adapter_model.bin", "pickle");
   expect_input_error([&] { find_checkpoint(dir()); }, {"adapter_model.bin", "pickled adapter"});
   fs::remove(root_ / "adapter_model.bin");
   expect_input_error([&] { find_checkpoint(dir()); }, {"adapter_config.json", "adapter_model.safetensors is missing"});
@@ -164,16 +140,16 @@ TEST_F(CheckpointTest, PeftAdapterInRootOrSubfolder) {
 TEST_F(CheckpointTest, BrokenFolders) {
   expect_input_error([&] { find_checkpoint((root_ / "nope").string()); }, {"nope", "not a checkpoint folder"});
   expect_input_error([&] { find_checkpoint(dir()); }, {"no config.json"});
-  file("adapter_config.json", "{}");
+  write("adapter_config.json", "{}");
   expect_input_error([&] { find_checkpoint(dir()); }, {"only a PEFT adapter"});
   fs::remove(root_ / "adapter_config.json");
-  file("config.json", "{\n  \"model_type\": \"phi\",\n  oops\n}");
+  write("config.json", "{\n  \"model_type\": \"phi\",\n  oops\n}");
   expect_input_error([&] { find_checkpoint(dir()); }, {"config.json:3:", "not valid JSON"});
-  file("config.json", "[1]");
+  write("config.json", "[1]");
   expect_input_error([&] { find_checkpoint(dir()); }, {"config.json", "JSON object"});
-  file("config.json", "{}");
+  write("config.json", "{}");
   expect_input_error([&] { find_checkpoint(dir()); }, {"no *.safetensors weights"});
-  file("pytorch_model.bin", "pickle");
+  write("pytorch_model.bin", "pickle");
   expect_input_error([&] { find_checkpoint(dir()); }, {"pytorch_model.bin", "pickled weights are never loaded"});
 }
 

@@ -8,23 +8,15 @@
 
 #include "model/safetensors.h"
 #include "sim/core/input_error.h"
+#include "tests/model_io/scratch_dir_test.h"
 
 namespace socnav::model {
 namespace {
 
 namespace fs = std::filesystem;
 
-class SafetensorsTest : public ::testing::Test {
+class SafetensorsTest : public ScratchDirTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("socnav_st_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  std::string path(const std::string& name) const { return (dir_ / name).string(); }
-
   // A file from a raw header string and a data buffer of `data_bytes` bytes.
   std::string write_raw(const std::string& name, const std::string& header, size_t data_bytes,
                         std::uint64_t declared_len = UINT64_MAX) {
@@ -36,21 +28,6 @@ class SafetensorsTest : public ::testing::Test {
     out << std::string(data_bytes, '\0');
     return p;
   }
-
-  // Expects open() (or `fn`) to throw InputError whose message contains every fragment.
-  template <class F>
-  void expect_input_error(F&& fn, const std::vector<std::string>& fragments) {
-    try {
-      fn();
-      FAIL() << "expected InputError";
-    } catch (const InputError& e) {
-      for (const auto& f : fragments)
-        EXPECT_NE(std::string(e.what()).find(f), std::string::npos)
-            << "message '" << e.what() << "' lacks '" << f << "'";
-    }
-  }
-
-  fs::path dir_;
 };
 
 TEST_F(SafetensorsTest, RoundTripEveryDtypeWithMetadata) {
@@ -116,7 +93,7 @@ TEST_F(SafetensorsTest, SaveIsAtomicAndLeavesNoTemporary) {
   auto f = SafetensorsFile::open(path("x.safetensors"));
   EXPECT_EQ(f->names(), std::vector<std::string>{"b"});
   int files = 0;
-  for (const auto& e : fs::directory_iterator(dir_)) files += e.is_regular_file();
+  for (const auto& e : fs::directory_iterator(root_)) files += e.is_regular_file();
   EXPECT_EQ(files, 1);
 }
 

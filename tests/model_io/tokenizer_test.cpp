@@ -12,6 +12,7 @@
 #include "model/tokenizer_sentencepiece.h"
 #include "model/tokenizer_trainer.h"
 #include "sim/core/input_error.h"
+#include "tests/model_io/scratch_dir_test.h"
 
 namespace socnav::model {
 namespace {
@@ -21,33 +22,7 @@ using Json = nlohmann::ordered_json;
 using Ids = std::vector<int>;
 using Strings = std::vector<std::string>;
 
-class TokenizerTest : public ::testing::Test {
- protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("socnav_tok_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  std::string write(const std::string& name, const std::string& text) {
-    std::string p = (dir_ / name).string();
-    std::ofstream(p, std::ios::binary) << text;
-    return p;
-  }
-  template <class F>
-  void expect_input_error(F&& fn, const Strings& fragments) {
-    try {
-      fn();
-      FAIL() << "expected InputError";
-    } catch (const InputError& e) {
-      for (const auto& f : fragments)
-        EXPECT_NE(std::string(e.what()).find(f), std::string::npos)
-            << "message '" << e.what() << "' lacks '" << f << "'";
-    }
-  }
-  fs::path dir_;
-};
+class TokenizerTest : public ScratchDirTest {};
 
 // GPT-2's vocabulary begins with the 256 byte symbols in the order of its bytes_to_unicode()
 // list (printable bytes first), and merge rank r has id 256 + r (256 + 50000 merges = 50256 =
@@ -257,7 +232,7 @@ TEST_F(TinyBpe, SpecialIdsAndConfig) {
   EXPECT_EQ(tok_->bos_id, 270);
   EXPECT_EQ(tok_->pad_id, 270);
   write("tokenizer_config.json", R"({"eos_token": {"content": "<mask>"}, "bos_token": "<|endoftext|>", "pad_token": null})");
-  auto t = load_tokenizer(dir_.string());  // the folder: finds tokenizer.json
+  auto t = load_tokenizer(root_.string());  // the folder: finds tokenizer.json
   EXPECT_EQ(t->eos_id, 272);
   EXPECT_EQ(t->bos_id, 270);
   EXPECT_EQ(t->pad_id, 272);  // none given: pad with eos
@@ -271,7 +246,7 @@ TEST_F(TinyBpe, MergesAsArraysAndSaveRoundTrip) {
   ASSERT_NE(b, nullptr);
   for (const std::string s : {"hello world", "abc ab", "a    b <mask>"})
     EXPECT_EQ(a->encode(s), b->encode(s));
-  std::string saved = (dir_ / "saved.json").string();
+  std::string saved = (root_ / "saved.json").string();
   b->save(saved);
   auto c = load_tokenizer(saved);
   for (const std::string s : {"hello world", "abc ab", "a    b <mask> xy"})
@@ -342,9 +317,9 @@ TEST_F(TokenizerTest, BrokenTokenizerFiles) {
   std::string p10 = write("neg.json", neg.dump());
   expect_input_error([&] { load_tokenizer(p10); }, {"model.vocab['zz']", "-3"});
 
-  expect_input_error([&] { load_tokenizer((dir_ / "none.json").string()); }, {"none.json", "not found"});
-  fs::create_directories(dir_ / "empty");
-  expect_input_error([&] { load_tokenizer((dir_ / "empty").string()); }, {"empty", "no tokenizer.json"});
+  expect_input_error([&] { load_tokenizer((root_ / "none.json").string()); }, {"none.json", "not found"});
+  fs::create_directories(root_ / "empty");
+  expect_input_error([&] { load_tokenizer((root_ / "empty").string()); }, {"empty", "no tokenizer.json"});
   std::string arr = write("arr.json", "[1,2]");
   expect_input_error([&] { load_tokenizer(arr); }, {"arr.json", "JSON object"});
 }
@@ -368,7 +343,7 @@ TEST_F(TokenizerTest, SentencePieceModelTrainedHere) {
               "The robot should stop, wait for clear path.\n"
               "The human will continue walking from the northwest to the southwest.\n";
   std::string input = write("corpus.txt", corpus);
-  std::string prefix = (dir_ / "sp").string();
+  std::string prefix = (root_ / "sp").string();
   train_sentencepiece("--input=" + input + " --model_prefix=" + prefix +
                       " --vocab_size=80 --model_type=bpe --character_coverage=1.0 --unk_id=0"
                       " --bos_id=1 --eos_id=2 --pad_id=3 --minloglevel=2");
@@ -425,7 +400,7 @@ TEST_F(TokenizerTest, TrainerBuildsAValidDeterministicTokenizer) {
   for (const std::string s : {"The robot should stop.", "unseen wörds 😀 12345"})
     EXPECT_EQ(a->decode(a->encode(s)), s);
 
-  std::string path = (dir_ / "trained.json").string();
+  std::string path = (root_ / "trained.json").string();
   a->save(path);
   auto c = load_tokenizer(path);
   EXPECT_EQ(c->encode("The robot should turn left at a slow speed."),
