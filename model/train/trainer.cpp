@@ -623,6 +623,27 @@ void copy_tokenizer(const TrainConfig& c, const fs::path& dir) {
   write_text(dir / "tokenizer_config.json", tc.dump(2) + "\n");
 }
 
+// The end of a VLM stage (SFT, DPO): the checkpoint with LoRA merged, the tokenizer beside it,
+// and done.json with the stage's settings.
+StageResult finish_vlm_stage(const std::string& stage, const TrainConfig& c, const fs::path& dir,
+                             Vlm& vlm, const LoopResult& lr, Clock::time_point t0,
+                             const Json& settings) {
+  vlm.train(false);
+  VlmSaveOptions so;
+  so.dtype = save_dtype(c);
+  so.merge_lora = true;
+  vlm.save_checkpoint(dir.string(), so);
+  copy_tokenizer(c, dir);
+  StageResult r;
+  r.stage = stage;
+  r.output = dir.string();
+  r.steps = lr.steps;
+  r.seconds = seconds_since(t0);
+  r.final_loss = lr.last_epoch_loss;
+  mark_done(dir, r, settings);
+  return r;
+}
+
 }  // namespace
 
 StageResult train_sft(const TrainConfig& c, const RunOptions& o) {
@@ -696,24 +717,11 @@ StageResult train_sft(const TrainConfig& c, const RunOptions& o) {
              std::to_string(opt.params.size()) + " trainable tensors");
   LoopResult lr = run_loop(loop, opt, o, o.restart);
   if (!lr.complete) return interrupted(loop.name, dir, lr);
-  vlm->train(false);
-  VlmSaveOptions so;
-  so.dtype = save_dtype(c);
-  so.merge_lora = true;
-  vlm->save_checkpoint(dir.string(), so);
-  copy_tokenizer(c, dir);
-  StageResult r;
-  r.stage = "sft";
-  r.output = dir.string();
-  r.steps = lr.steps;
-  r.seconds = seconds_since(t0);
-  r.final_loss = lr.last_epoch_loss;
   Json settings = optim_json(s.optim);
   settings["variant"] = s.variant;
   settings["single_turn"] = s.single_turn;
   settings["examples"] = texts.size();
-  mark_done(dir, r, settings);
-  return r;
+  return finish_vlm_stage("sft", c, dir, *vlm, lr, t0, settings);
 }
 
 StageResult train_dpo(const TrainConfig& c, const RunOptions& o) {
@@ -803,25 +811,12 @@ StageResult train_dpo(const TrainConfig& c, const RunOptions& o) {
   say(o, "dpo (" + d.loss + ", from " + d.init + "): " + std::to_string(prefs.size()) + " pairs");
   LoopResult lr = run_loop(loop, opt, o, o.restart);
   if (!lr.complete) return interrupted(loop.name, dir, lr);
-  vlm->train(false);
-  VlmSaveOptions so;
-  so.dtype = save_dtype(c);
-  so.merge_lora = true;
-  vlm->save_checkpoint(dir.string(), so);
-  copy_tokenizer(c, dir);
-  StageResult r;
-  r.stage = "dpo";
-  r.output = dir.string();
-  r.steps = lr.steps;
-  r.seconds = seconds_since(t0);
-  r.final_loss = lr.last_epoch_loss;
   Json settings = optim_json(d.optim);
   settings["loss"] = d.loss;
   settings["beta"] = d.beta;
   settings["init"] = d.init;
   settings["pairs"] = prefs.size();
-  mark_done(dir, r, settings);
-  return r;
+  return finish_vlm_stage("dpo", c, dir, *vlm, lr, t0, settings);
 }
 
 }  // namespace socnav::model::train
