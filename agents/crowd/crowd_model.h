@@ -68,6 +68,29 @@ class CrowdModel {
   virtual bool kinematic() const { return false; }
 };
 
+// A model whose agents are independent given one snapshot (SFM, ORCA, simple): prepare() once
+// per call (neighbour grid ...), then new_velocity() per agent, so compute() and velocity_for()
+// agree by construction.
+class PerAgentCrowdModel : public CrowdModel {
+ public:
+  void compute(const std::vector<CrowdAgent>& agents, double dt,
+               std::vector<sim::Vec2>& new_velocities) final {
+    prepare(agents);
+    new_velocities.assign(agents.size(), sim::Vec2(0, 0));
+    for (size_t i = 0; i < agents.size(); ++i)
+      if (is_moved(agents[i])) new_velocities[i] = new_velocity(agents, i, dt);
+  }
+  sim::Vec2 velocity_for(const std::vector<CrowdAgent>& agents, size_t index, double dt) final {
+    prepare(agents);
+    return new_velocity(agents, index, dt);
+  }
+
+ protected:
+  virtual void prepare(const std::vector<CrowdAgent>& /*agents*/) {}
+  virtual sim::Vec2 new_velocity(const std::vector<CrowdAgent>& agents, size_t index,
+                                 double dt) = 0;
+};
+
 // Registry keyed by the YAML name (`crowd.model.type`); an unknown name lists the known ones as
 // an InputError at the spec's location, and every parameter is checked at its YAML location.
 std::unique_ptr<CrowdModel> make_crowd_model(const scenarios::Component& spec,

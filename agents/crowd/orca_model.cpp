@@ -135,7 +135,7 @@ struct OrcaParams {
   bool kinematic = false;
 };
 
-class OrcaModel : public CrowdModel {
+class OrcaModel final : public PerAgentCrowdModel {
  public:
   OrcaModel(const OrcaParams& params, const sim::StaticMap& map) : params_(params) {
     for (const auto& w : map.walls) add_obstacle({w.segment.a, w.segment.b});
@@ -148,19 +148,6 @@ class OrcaModel : public CrowdModel {
   }
 
   bool kinematic() const override { return params_.kinematic; }
-
-  void compute(const std::vector<CrowdAgent>& agents, double dt,
-               std::vector<Vec2>& out) override {
-    prepare(agents);
-    out.assign(agents.size(), Vec2(0, 0));
-    for (size_t i = 0; i < agents.size(); ++i)
-      if (is_moved(agents[i])) out[i] = new_velocity(agents, i, dt);
-  }
-
-  Vec2 velocity_for(const std::vector<CrowdAgent>& agents, size_t index, double dt) override {
-    prepare(agents);
-    return new_velocity(agents, index, dt);
-  }
 
  private:
   void add_obstacle(const std::vector<Vec2>& vertices) {
@@ -179,7 +166,7 @@ class OrcaModel : public CrowdModel {
     }
   }
 
-  void prepare(const std::vector<CrowdAgent>& agents) {
+  void prepare(const std::vector<CrowdAgent>& agents) override {
     double cell = params_.neighbor_dist;
     for (const auto& a : agents)
       if (a.neighbor_dist > 0) cell = std::max(cell, a.neighbor_dist);
@@ -194,7 +181,7 @@ class OrcaModel : public CrowdModel {
   }
 
   // RVO2 Agent::computeNeighbors + computeNewVelocity for agent i.
-  Vec2 new_velocity(const std::vector<CrowdAgent>& agents, size_t i, double dt) {
+  Vec2 new_velocity(const std::vector<CrowdAgent>& agents, size_t i, double dt) override {
     const CrowdAgent& self = agents[i];
     const Vec2 position = self.position, velocity = self.velocity;
     const double radius = radius_of(self), max_speed = max_speed_of(self);

@@ -42,28 +42,15 @@ struct GroupInfo {
   std::vector<size_t> members;
 };
 
-class SfmModel : public CrowdModel {
+class SfmModel final : public PerAgentCrowdModel {
  public:
   SfmModel(const SfmParams& params, const sim::StaticMap& map)
       : params_(params), segments_(map.collision_segments()) {}
 
   bool kinematic() const override { return params_.kinematic; }
 
-  void compute(const std::vector<CrowdAgent>& agents, double dt,
-               std::vector<Vec2>& out) override {
-    prepare(agents);
-    out.assign(agents.size(), Vec2(0, 0));
-    for (size_t i = 0; i < agents.size(); ++i)
-      if (is_moved(agents[i])) out[i] = new_velocity(agents, i, dt);
-  }
-
-  Vec2 velocity_for(const std::vector<CrowdAgent>& agents, size_t index, double dt) override {
-    prepare(agents);
-    return new_velocity(agents, index, dt);
-  }
-
  private:
-  void prepare(const std::vector<CrowdAgent>& agents) {
+  void prepare(const std::vector<CrowdAgent>& agents) override {
     grid_.build(agents, params_.neighbour_distance);
     zones_.clear();
     for (size_t i = 0; i < agents.size(); ++i)
@@ -87,7 +74,7 @@ class SfmModel : public CrowdModel {
     for (auto& g : groups_) g.centre /= static_cast<double>(g.members.size());
   }
 
-  Vec2 new_velocity(const std::vector<CrowdAgent>& agents, size_t i, double dt) {
+  Vec2 new_velocity(const std::vector<CrowdAgent>& agents, size_t i, double dt) override {
     const CrowdAgent& self = agents[i];
     const SfmParams& p = params_;
     // Desired force (lightsfm computeDesiredForce): relax toward the preferred velocity; with no

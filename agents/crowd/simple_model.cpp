@@ -9,19 +9,12 @@
 namespace socnav::agents {
 namespace {
 
-class SimpleModel : public CrowdModel {
+class SimpleModel final : public PerAgentCrowdModel {
  public:
   SimpleModel(const sim::StaticMap& map, double range, double strength)
       : segments_(map.collision_segments()), range_(range), strength_(strength) {}
 
-  void compute(const std::vector<CrowdAgent>& agents, double dt,
-               std::vector<sim::Vec2>& out) override {
-    out.assign(agents.size(), sim::Vec2(0, 0));
-    for (size_t i = 0; i < agents.size(); ++i)
-      if (is_moved(agents[i])) out[i] = velocity_for(agents, i, dt);
-  }
-
-  sim::Vec2 velocity_for(const std::vector<CrowdAgent>& agents, size_t i, double) override {
+  sim::Vec2 new_velocity(const std::vector<CrowdAgent>& agents, size_t i, double) override {
     {
       const CrowdAgent& a = agents[i];
       sim::Vec2 v = a.preferred_velocity;
