@@ -136,19 +136,9 @@ Baseline baseline_from_json_text(const std::string& text, const std::string& fil
   try {
     doc = json::parse(text);
   } catch (const json::parse_error& e) {
-    // Byte offset -> line:column for the message.
-    int line = 1, col = 1;
-    for (size_t i = 0; i + 1 < e.byte && i < text.size(); ++i) {
-      if (text[i] == '\n') {
-        ++line;
-        col = 1;
-      } else {
-        ++col;
-      }
-    }
     std::string what = e.what();
     auto pos = what.find("syntax error");
-    throw InputError({file, line, col},
+    throw InputError(json_error_location(file, text, e.byte),
                      "not valid JSON (" + (pos == std::string::npos ? what : what.substr(pos)) + ")");
   }
   JsonReader r{file};

@@ -118,16 +118,7 @@ nlohmann::json read_json_file(const std::string& path) {
   try {
     return nlohmann::json::parse(text);
   } catch (const nlohmann::json::parse_error& e) {
-    int line = 1, col = 1;
-    for (size_t i = 0; i + 1 < e.byte && i < text.size(); ++i) {
-      if (text[i] == '\n') {
-        ++line;
-        col = 1;
-      } else {
-        ++col;
-      }
-    }
-    throw InputError(SourceLocation{path, line, col}, std::string("not valid JSON: ") + e.what());
+    throw InputError(json_error_location(path, text, e.byte), std::string("not valid JSON: ") + e.what());
   }
 }
 

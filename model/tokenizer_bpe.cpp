@@ -115,19 +115,6 @@ bool is_word_byte(char c) {
   return u >= 0x80 || std::isalnum(u) || c == '_';
 }
 
-std::pair<int, int> line_col(const std::string& text, size_t byte) {
-  int line = 1, col = 1;
-  for (size_t i = 0; i < byte && i < text.size(); ++i) {
-    if (text[i] == '\n') {
-      ++line;
-      col = 1;
-    } else {
-      ++col;
-    }
-  }
-  return {line, col};
-}
-
 std::uint64_t pair_key(int a, int b) {
   return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(a)) << 32) |
          static_cast<std::uint32_t>(b);
@@ -267,8 +254,7 @@ std::unique_ptr<BpeTokenizer> BpeTokenizer::from_json_text(const std::string& te
   try {
     j = Json::parse(text);
   } catch (const nlohmann::json::parse_error& e) {
-    auto [line, col] = line_col(text, e.byte > 0 ? e.byte - 1 : 0);
-    throw InputError(SourceLocation{source, line, col},
+    throw InputError(json_error_location(source, text, e.byte),
                      std::string("tokenizer file is not valid JSON: ") + e.what());
   }
   if (!j.is_object()) fail("expected a JSON object (a Hugging Face tokenizer.json)");

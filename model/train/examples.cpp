@@ -21,14 +21,7 @@ json parse_file(const std::string& path) {
   try {
     return json::parse(ss.str());
   } catch (const json::parse_error& e) {
-    // nlohmann reports a byte offset: turn it into line:column.
-    const std::string text = ss.str();
-    int line = 1, col = 1;
-    for (size_t i = 0; i < e.byte && i < text.size(); ++i) {
-      if (text[i] == '\n') ++line, col = 1;
-      else ++col;
-    }
-    throw InputError({path, line, col}, std::string("broken JSON: ") + e.what());
+    throw InputError(json_error_location(path, ss.str(), e.byte), std::string("broken JSON: ") + e.what());
   }
 }
 

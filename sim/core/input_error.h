@@ -1,6 +1,7 @@
 #pragma once
 // Bad input from outside (YAML, CSV, weights, tokenizer files) is thrown as InputError inside a
 // module and printed once at the CLI boundary as "socnav: error: FILE:LINE:COL: message", exit 2.
+#include <cstddef>
 #include <stdexcept>
 #include <string>
 
@@ -17,6 +18,22 @@ struct SourceLocation {
     return s;
   }
 };
+
+// Where a JSON parse error is: nlohmann::json::parse_error::byte is the 1-based index of the byte
+// the parser stopped at in `text`.
+inline SourceLocation json_error_location(const std::string& file, const std::string& text,
+                                          size_t byte) {
+  SourceLocation at{file, 1, 1};
+  for (size_t i = 0; i + 1 < byte && i < text.size(); ++i) {
+    if (text[i] == '\n') {
+      ++at.line;
+      at.column = 1;
+    } else {
+      ++at.column;
+    }
+  }
+  return at;
+}
 
 class InputError : public std::runtime_error {
  public:
