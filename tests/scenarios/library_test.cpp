@@ -145,7 +145,7 @@ TEST(Library, EverySuiteLoads) {
     ASSERT_NO_THROW(suite = load_suite(f));
     episodes[suite.name] = suite.episodes.size();
   }
-  EXPECT_EQ(episodes.at("canonical"), 25u * 10u * 5u);  // scenarios x seeds x baseline policies
+  EXPECT_EQ(episodes.at("canonical"), 25u * 10u * 6u);  // scenarios x seeds x (esocialnav + 5 baselines)
   EXPECT_EQ(episodes.at("speed_model_grid"), 3u * 3u * 2u * 2u);
   EXPECT_EQ(episodes.at("density_samples"), 4u * 3u * 2u * 2u);
 }

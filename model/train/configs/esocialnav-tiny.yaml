@@ -18,7 +18,7 @@ model:
   vision_feature_layer: -2
 tokenizer: {vocab_size: 768, min_frequency: 2}
 foundation:
-  vision: {epochs: 4, lr: 1.0e-3, warmup: 0.05, weight_decay: 0.01, batch: 32}
+  vision: {epochs: 20, lr: 1.0e-3, warmup: 0.05, weight_decay: 0.01, batch: 32}
   lm: {epochs: 2, lr: 2.0e-3, warmup: 0.05, weight_decay: 0.01, batch: 16}
   embed_dim: 96
   text_hidden: 96
@@ -26,8 +26,8 @@ foundation:
   text_heads: 4
 sft:
   variant: projector
-  epochs: 3                # DEVIATION: paper 20 (compute: 2 cores shared with other builds)
-  lr: 1.0e-3               # DEVIATION: paper 5e-5 (far too low for a freshly initialised projector in 3 epochs)
+  epochs: 10               # DEVIATION: paper 20 (compute: the whole recipe must train in < 90 min on 2 cores)
+  lr: 1.0e-3               # DEVIATION: paper 5e-5 (far too low for a freshly initialised projector in 10 epochs)
   warmup: 0.03             # paper
   batch: 16
   single_turn: action      # DEVIATION: also the action question alone (what the policy asks)
@@ -36,8 +36,8 @@ dpo:
   init: sft-projector
   loss: paper              # reference-free, summed log-probs, as the paper writes it
   beta: 0.1                # paper
-  epochs: 1                # DEVIATION: paper 5
-  lr: 5.0e-4               # DEVIATION: paper 5e-5
+  epochs: 2                # DEVIATION: paper 5
+  lr: 1.0e-4               # DEVIATION: paper 5e-5
   warmup: 0.03
   batch: 8
   lora: {r: 64, alpha: 16, dropout: 0.05}
