@@ -92,6 +92,8 @@ eval::EpisodeRecord run_job(const Job& job, const SweepOptions& o, double prep_s
     run.max_time = o.max_time;
     run.planner = o.planner;
     run.model_dir = o.model_dir;
+    run.endpoint = o.endpoint;
+    run.api_model = o.api_model;
     if (o.make_renderer) run.render_frame = o.make_renderer(spec.seed);
     r.setup_ms = prep_share_ms + ms_since(t0);
     EpisodeResult result = run_episode(scenario, run);
@@ -141,7 +143,10 @@ std::map<std::string, std::string> sweep_meta(const scenarios::Suite& suite,
           {"shard", std::to_string(o.shard_index) + "/" + std::to_string(o.shard_count)},
           {"trajectory_dt", std::to_string(o.trajectory_dt)},
           {"max_time", std::to_string(o.max_time)},
-          {"planner", o.planner}};
+          {"planner", o.planner},
+          {"model", o.model_dir},  // empty: the embedded default
+          {"endpoint", o.endpoint},
+          {"api_model", o.api_model}};
 }
 
 void validate(const SweepOptions& o) {
@@ -290,7 +295,8 @@ SweepSummary run_sweep(const scenarios::Suite& suite, const SweepOptions& o) {
     if (!fs::exists(summary.db_path)) return ResultsDb::create(summary.db_path, sweep_meta(suite, o));
     return ResultsDb::open_for_append(summary.db_path);
   }();
-  for (const char* k : {"metrics_profile", "suite"}) {
+  // What decides every episode's result must match, or the resumed table mixes two setups.
+  for (const char* k : {"metrics_profile", "suite", "planner", "model", "endpoint", "api_model"}) {
     auto want = sweep_meta(suite, o).at(k);
     auto have = db.meta().count(k) ? db.meta().at(k) : "";
     if (have != want)

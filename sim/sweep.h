@@ -24,7 +24,9 @@ struct SweepOptions {
   std::string metrics_profile = "socnav";
   double max_time = 0;           // s; > 0 overrides every scenario's time limit
   std::string planner = agents::kDefaultPlanner;
-  std::string model_dir;
+  std::string model_dir;         // model-backed policies; empty: the embedded default
+  std::string endpoint;          // openai-compatible policy: chat-completions URL
+  std::string api_model;         // openai-compatible policy: the request's model name
   double trajectory_dt = 0.2;    // s between stored trajectory samples
   // Camera frames for policies that need them, made per episode from its seed (may be empty).
   std::function<FrameRenderer(std::uint64_t seed)> make_renderer;

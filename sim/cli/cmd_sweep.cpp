@@ -23,6 +23,8 @@ struct SweepArgs {
   double max_time = 0;
   std::string planner = agents::kDefaultPlanner;
   std::string model_dir;
+  std::string endpoint;
+  std::string api_model;
 };
 
 // "I/N" -> (I, N), 0 <= I < N.
@@ -49,6 +51,8 @@ int run(const SweepArgs& a) {
   o.max_time = a.max_time;
   o.planner = a.planner;
   o.model_dir = a.model_dir;
+  o.endpoint = a.endpoint;
+  o.api_model = a.api_model;
   o.make_renderer = [](std::uint64_t seed) { return default_frame_renderer(seed); };
   std::unique_ptr<Progress> progress;
   o.on_start = [&](long total) {
@@ -96,6 +100,9 @@ CommandRegistrar reg("sweep", [](CLI::App& app) -> std::function<int()> {
                                              "scenario's)");
   cmd->add_option("--planner", a->planner, "Planner name")->capture_default_str();
   cmd->add_option("--model", a->model_dir, "Model folder for model-backed policies");
+  cmd->add_option("--endpoint", a->endpoint,
+                  "openai-compatible policy: chat-completions URL (e.g. from socnav serve)");
+  cmd->add_option("--api-model", a->api_model, "openai-compatible policy: model name to request");
   return [a] { return run(*a); };
 });
 

@@ -291,6 +291,22 @@ TEST(Sweep, ResumeRefusesAChangedScenario) {
   w.write("short_corridor.yaml", kScenario);
   o.metrics_profile = "hunav";
   EXPECT_THROW(sim::run_sweep(w.suite(false), o), InputError);
+  // Nor another model or endpoint for the model-backed policies.
+  o = options(w.path("out"), 1);
+  o.resume = true;
+  o.model_dir = w.path("other-model");
+  try {
+    sim::run_sweep(w.suite(false), o);
+    FAIL() << "expected an InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("cannot resume: model"), std::string::npos) << e.what();
+  }
+  o.model_dir.clear();
+  o.endpoint = "http://127.0.0.1:1/v1/chat/completions";
+  EXPECT_THROW(sim::run_sweep(w.suite(false), o), InputError);
+  // The same options resume fine.
+  o.endpoint.clear();
+  EXPECT_NO_THROW(sim::run_sweep(w.suite(false), o));
 }
 
 TEST(Sweep, BadOptionsAreRejectedBeforeAnythingRuns) {
