@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
 #include <nlohmann/json.hpp>
 
 #include "agents/policies/policy.h"
@@ -16,8 +17,10 @@
 #include "model/tokenizer_trainer.h"
 #include "model/vlm.h"
 #include "scenarios/scenario.h"
+#include "scenarios/suite.h"
 #include "sim/episode.h"
 #include "sim/episode_output.h"
+#include "sim/sweep.h"
 
 namespace socnav {
 namespace {
@@ -223,6 +226,36 @@ TEST(OpenAiPolicy, SameEpisodeAsTheEmbeddedModelInProcess) {
   }
   EXPECT_EQ(sim::trajectory_csv(a.log), sim::trajectory_csv(b.log));
   server.stop();
+}
+
+// `socnav sweep --endpoint URL`: every openai-compatible episode of a suite asks the given
+// server (the YAML's endpoint, port 1, would fail every decision), whatever -j.
+TEST(OpenAiPolicy, SweepSendsEveryDecisionToTheGivenEndpoint) {
+  model::ServerOptions so;
+  so.port = 0;
+  model::ChatServer server(so, model::image_rule_answer);
+  server.start();
+  fs::path dir = fs::temp_directory_path() / ("socnav_api_sweep_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  std::ofstream(dir / "api_policy_test.yaml") << kScenario;
+  std::ofstream(dir / "suite.yaml") << "format: socnav/suite@1\nname: api\n"
+                                       "scenarios: [api_policy_test.yaml]\nseeds: 3\n"
+                                       "policies: [openai-compatible]\n";
+  sim::SweepOptions o;
+  o.jobs = 2;
+  o.out_dir = (dir / "out").string();
+  o.max_time = 1.1;  // decisions at 0, 0.5, 1.0 s
+  o.endpoint = server.url();
+  o.make_renderer = [](std::uint64_t) {
+    return [](const sim::Snapshot&, const scenarios::Scenario&) { return frame(64, 48, true); };
+  };
+  sim::SweepSummary s = sim::run_sweep(scenarios::load_suite((dir / "suite.yaml").string()), o);
+  EXPECT_EQ(s.ran, 3);
+  EXPECT_EQ(s.failed, 0);
+  EXPECT_GE(server.requests_served(), 3 * 3);
+  server.stop();
+  fs::remove_all(dir);
 }
 
 }  // namespace
