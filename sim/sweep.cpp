@@ -296,7 +296,8 @@ SweepSummary run_sweep(const scenarios::Suite& suite, const SweepOptions& o) {
     return ResultsDb::open_for_append(summary.db_path);
   }();
   // What decides every episode's result must match, or the resumed table mixes two setups.
-  for (const char* k : {"metrics_profile", "suite", "planner", "model", "endpoint", "api_model"}) {
+  for (const char* k : {"metrics_profile", "suite", "max_time", "planner", "model", "endpoint",
+                        "api_model"}) {
     auto want = sweep_meta(suite, o).at(k);
     auto have = db.meta().count(k) ? db.meta().at(k) : "";
     if (have != want)

@@ -304,6 +304,10 @@ TEST(Sweep, ResumeRefusesAChangedScenario) {
   o.model_dir.clear();
   o.endpoint = "http://127.0.0.1:1/v1/chat/completions";
   EXPECT_THROW(sim::run_sweep(w.suite(false), o), InputError);
+  o.endpoint.clear();
+  o.max_time = 5;
+  EXPECT_THROW(sim::run_sweep(w.suite(false), o), InputError);
+  o.max_time = options(w.path("out"), 1).max_time;
   // The same options resume fine.
   o.endpoint.clear();
   EXPECT_NO_THROW(sim::run_sweep(w.suite(false), o));
