@@ -289,17 +289,17 @@ SweepSummary run_sweep(const scenarios::Suite& suite, const SweepOptions& o) {
   summary.shard_episodes = static_cast<long>(jobs.size());
   const double prep_share_ms = jobs.empty() ? 0 : ms_since(prep_start) / jobs.size();
 
-  // The database: new, or resumed (same profile and suite; stored episodes unchanged).
-  ResultsDb db = [&] {
-    if (!o.resume) return ResultsDb::create(summary.db_path, sweep_meta(suite, o));
-    if (!fs::exists(summary.db_path)) return ResultsDb::create(summary.db_path, sweep_meta(suite, o));
-    return ResultsDb::open_for_append(summary.db_path);
-  }();
+  // The database: new, or resumed (same settings; stored episodes unchanged).
+  const std::map<std::string, std::string> meta = sweep_meta(suite, o);
+  ResultsDb db = o.resume && fs::exists(summary.db_path)
+                     ? ResultsDb::open_for_append(summary.db_path)
+                     : ResultsDb::create(summary.db_path, meta);
   // What decides every episode's result must match, or the resumed table mixes two setups.
+  const auto& stored_meta = db.meta();
   for (const char* k : {"metrics_profile", "suite", "max_time", "planner", "model", "endpoint",
                         "api_model"}) {
-    auto want = sweep_meta(suite, o).at(k);
-    auto have = db.meta().count(k) ? db.meta().at(k) : "";
+    const std::string& want = meta.at(k);
+    const std::string have = stored_meta.count(k) ? stored_meta.at(k) : "";
     if (have != want)
       throw InputError({summary.db_path, 0, 0}, std::string("cannot resume: ") + k + " is '" +
                                                     have + "' in the database but '" + want +
