@@ -64,7 +64,8 @@ struct OracleScorer::Impl {
   }
 
   // Score of one maneuver's rollout (lower is better).
-  double rollout(const ManeuverGoal& g, const sim::RobotState& robot, const RobotLimits& lim,
+  // `look`: the candidate's route look-ahead (m), for following the route past its sub-goal.
+  double rollout(ManeuverGoal g, const sim::RobotState& robot, const RobotLimits& lim, double look,
                  const std::vector<Person>& people, const RouteField& route) const {
     const OracleConfig& c = config;
     sim::Pose2 pose = robot.pose;
@@ -74,9 +75,21 @@ struct OracleScorer::Impl {
     double safety = 0, prox = 0, collision = 0, reversed = 0;
     bool reached = false;
     const bool final_goal = (g.subgoal - route.goal()).norm() < 1e-9;
+    // A forward candidate's sub-goal is the route point ahead. Past it, the next decisions would
+    // keep following the route, so the rollout re-aims along the route every `replan` s. (Carrying
+    // on along the sub-goal's heading instead ran "forward" into the door jamb whenever the route
+    // turned right behind a short sub-goal, e.g. at entering_room's door, so the oracle froze.)
+    const bool along_route = g.kind == ManeuverGoal::Kind::kDrive && !final_goal &&
+                             (g.subgoal - route.lookahead(robot.pose.position(), look)).norm() < 1e-6;
+    const int replan = std::max(1, static_cast<int>(std::lround(c.replan / c.dt)));
+    int since_aim = 0;
     for (int k = 1; k <= steps; ++k) {
       double v_des = 0, w_des = 0;
       sim::Vec2 pos = pose.position();
+      if (along_route && (reached || since_aim > 0) && since_aim++ % replan == 0) {
+        g.subgoal = route.lookahead(pos, look);
+        reached = (g.subgoal - route.goal()).norm() < 1e-9 && (g.subgoal - pos).norm() <= g.tolerance;
+      }
       switch (g.kind) {
         case ManeuverGoal::Kind::kHold: break;
         case ManeuverGoal::Kind::kRotate:
@@ -87,7 +100,15 @@ struct OracleScorer::Impl {
           sim::Vec2 to = g.subgoal - pos;
           double dist = to.norm();
           if (dist <= g.tolerance) reached = true;
-          if (reached && !final_goal) {
+          if (along_route && since_aim > 0) {
+            // Following the route: pursue the re-aimed point, braking only at the goal.
+            if ((g.subgoal - route.goal()).norm() < 1e-9 && dist <= g.tolerance) break;
+            double err = sim::wrap_angle(std::atan2(to.y(), to.x()) - pose.theta);
+            w_des = std::clamp(2.5 * err, -lim.max_angular_speed, lim.max_angular_speed);
+            v_des = g.speed * std::max(0.0, std::cos(err));
+            if ((g.subgoal - route.goal()).norm() < 1e-9)
+              v_des = std::min(v_des, std::sqrt(2.0 * a * std::max(0.0, dist - g.tolerance)));
+          } else if (reached && !final_goal) {
             // Past a sub-goal that is not the goal: carry on along its heading (the next
             // decision would plan on from there).
             w_des = std::clamp(2.5 * sim::wrap_angle(g.heading - pose.theta),
@@ -168,7 +189,8 @@ OracleChoice OracleScorer::choose(const sim::Snapshot& snap, const scenarios::Sc
   for (const auto& cand : candidates()) {
     req.action = cand.action;
     ManeuverGoal g = shape_maneuver(req, &route);
-    double score = impl_->rollout(g, snap.robot, lim, people, route) + cand.prior;
+    double look = std::clamp(g.speed * req.horizon + 1.0, 1.5, 6.0);  // as shape_maneuver's
+    double score = impl_->rollout(g, snap.robot, lim, look, people, route) + cand.prior;
     out.scores.push_back({cand.action, score});
     best = std::min(best, score);
   }

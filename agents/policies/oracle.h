@@ -14,7 +14,14 @@
 // (capped at what moderate speed achieves) + a small per-candidate prior that encodes
 // preferences (moderate over slow, right over left, forward over sideways). Among candidates
 // within `tie_margin` of the best the earliest in the preference order wins, so near-ties do
-// not flicker.
+// not flicker. A forward candidate's rollout keeps following the route past its sub-goal.
+//
+// What it can and cannot do (canonical suite, 25 x 10 seeds: success 0.808, collision 0.032;
+// seeds 101-106: 0.767 / 0.053; docs/planning.md, "Oracle"): it passes, crosses, follows and
+// enters doors; it cannot leave a group it stands in, get past a person standing in a corridor,
+// or out of a ring of curious people (leave_group, pedestrian_obstruction, robot_crowding time
+// out: the route ignores people, so every way round costs progress over the 4 s horizon and
+// stopping wins), and constant-velocity predictions let crowd_navigation's people walk into it.
 #include <memory>
 
 #include "agents/policies/policy.h"
@@ -24,6 +31,7 @@ namespace socnav::agents {
 struct OracleConfig {
   double horizon = 4.0;        // s, rollout length
   double dt = 0.1;             // s, rollout step
+  double replan = 0.5;         // s, how often a forward rollout re-aims along the route
   double collision = 100.0;    // cost of a contact, plus the same per s of remaining horizon
   double safety = 30.0;        // cost per m^2 of gap below safe_gap, per s
   double safe_gap = 0.4;       // m, surface distance to people below which safety costs start

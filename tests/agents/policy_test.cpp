@@ -113,6 +113,18 @@ TEST(Oracle, SucceedsOnCanonicalScenariosOver20Seeds) {
   }
 }
 
+// The route turns through a 1 m door right behind a short forward sub-goal: the oracle used to
+// roll "forward" on along the sub-goal's heading into the jamb, score every move as a collision
+// and freeze at the door (0/10 on the canonical seeds).
+TEST(Oracle, EntersTheRoomThroughTheDoor) {
+  auto s = scenarios::load_scenario(canonical("entering_room"));
+  for (std::uint64_t seed = 0; seed < 3; ++seed) {
+    Outcome o = run(s, "oracle", seed);
+    EXPECT_FALSE(o.collided) << "seed " << seed;
+    EXPECT_EQ(o.outcome, sim::Outcome::kSuccess) << "seed " << seed;
+  }
+}
+
 TEST(Policies, BaselinesReachTheGoalOfAnEmptyCorridor) {
   auto s = scenarios::load_scenario_text(kCorridor, "corridor.yaml");
   for (const char* p : {"goal-straight", "social-force", "orca", "oracle"})
