@@ -542,12 +542,19 @@ VlmConfig parse_vlm_config(const json& j, const std::string& where, const json* 
       get<int>(j, "tokenizer_model_max_length", c.lm.max_position_embeddings, where);
   if (j.contains("pad_token_id") && !j["pad_token_id"].is_null() && c.lm.pad_token_id < 0)
     c.lm.pad_token_id = get_token_id(j, "pad_token_id", -1, where);
+  if (auto it = j.find("socnav_prompt_observation"); it != j.end()) {
+    if (!it->is_array()) fail(where, "socnav_prompt_observation: expected a list of strings");
+    for (const auto& kind : *it) {
+      if (!kind.is_string()) fail(where, "socnav_prompt_observation: expected a list of strings");
+      c.prompt_observation.push_back(kind.get<std::string>());
+    }
+  }
   c.validate(where);
   return c;
 }
 
 json to_json(const VlmConfig& c) {
-  return {{"architectures", {"TinyLlavaForConditionalGeneration"}},
+  json j = {{"architectures", {"TinyLlavaForConditionalGeneration"}},
           {"model_type", "tinyllava"},
           {"connector_type", c.projector.type},
           {"vision_feature_layer", c.vision_feature_layer},
@@ -563,6 +570,8 @@ json to_json(const VlmConfig& c) {
           {"image_processor", to_json(c.processor)},
           {"text_config", to_json(c.lm)},
           {"vision_config", to_json(c.vision)}};
+  if (!c.prompt_observation.empty()) j["socnav_prompt_observation"] = c.prompt_observation;
+  return j;
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -7,6 +7,7 @@
 #include <array>
 #include <nlohmann/json_fwd.hpp>
 #include <string>
+#include <vector>
 
 namespace socnav::model {
 
@@ -129,6 +130,10 @@ struct VlmConfig {
   int image_token_index = -200;       // placeholder id in input_ids (TinyLLaVA IMAGE_TOKEN_INDEX)
   std::string chat_template = "phi";  // conv_version
   int model_max_length = 2048;
+  // What the first question of a dialog carries in words besides the image (socnav's route
+  // and speed sentences, docs/dataset.md "Observation"); empty for models trained on the image
+  // alone, which keep their old prompt. Stored as "socnav_prompt_observation".
+  std::vector<std::string> prompt_observation;
 
   // Number of image tokens that reach the LM for one image.
   int image_tokens() const;

@@ -206,6 +206,10 @@ std::vector<std::string> EsocialnavModel::ask_dialog(const sim::Image& image,
 
 const std::string& EsocialnavModel::dir() const { return impl_->dir; }
 
+const std::vector<std::string>& EsocialnavModel::prompt_observation() const {
+  return impl_->vlm->config().prompt_observation;
+}
+
 long long EsocialnavModel::parameter_count() const {
   long long n = 0;
   for (const auto& p : impl_->vlm->parameters()) n += p.numel();

@@ -60,6 +60,10 @@ class EsocialnavModel {
                                       AskTimings* timings = nullptr);
 
   const std::string& dir() const;
+  // The observation kinds the first question must carry in words (VlmConfig::
+  // prompt_observation, e.g. {"route", "speed"}); empty: the image alone. The caller (which
+  // knows the robot) writes those sentences before the first question.
+  const std::vector<std::string>& prompt_observation() const;
   std::string describe() const;  // one line: architectures, sizes, parameter count
   long long parameter_count() const;
 

@@ -67,6 +67,16 @@ at::Tensor next_token_loss(const at::Tensor& logits, const at::Tensor& labels) {
   return at::cross_entropy_loss(l, y, {}, at::Reduction::Mean, kIgnoreIndex);
 }
 
+at::Tensor weighted_next_token_loss(const at::Tensor& logits, const at::Tensor& labels,
+                                    const at::Tensor& weights) {
+  const int64_t t = logits.size(1), v = logits.size(2);
+  at::Tensor l = logits.narrow(1, 0, t - 1).reshape({-1, v});
+  at::Tensor y = labels.narrow(1, 1, t - 1).reshape({-1});
+  at::Tensor w = weights.narrow(1, 1, t - 1).reshape({-1}) * y.ne(kIgnoreIndex);
+  at::Tensor ce = at::cross_entropy_loss(l, y, {}, at::Reduction::None, kIgnoreIndex);
+  return (ce * w).sum() / w.sum().clamp_min(1e-12);
+}
+
 at::Tensor sequence_log_probs(const at::Tensor& logits, const at::Tensor& labels, bool average) {
   const int64_t t = logits.size(1);
   at::Tensor logp = at::log_softmax(logits.narrow(1, 0, t - 1), -1);
@@ -214,9 +224,10 @@ VlmOutput Vlm::forward(const VlmBatch& batch) const {
   at::Tensor mask = batch.attention_mask.defined() ? batch.attention_mask.to(at::kBool)
                                                    : at::ones({b, t}, at::kBool);
   const bool with_labels = batch.labels.defined();
+  const bool with_weights = with_labels && batch.label_weights.defined();
 
   // Splice row by row: [text before, image tokens, text after]; labels -100 at image tokens.
-  std::vector<at::Tensor> row_embeds, row_labels, row_mask;
+  std::vector<at::Tensor> row_embeds, row_labels, row_mask, row_weights;
   int64_t longest = 0;
   for (int64_t r = 0; r < b; ++r) {
     const int64_t* row = ids_cpu[r].data_ptr<int64_t>();
@@ -231,6 +242,7 @@ VlmOutput Vlm::forward(const VlmBatch& batch) const {
       row_embeds.push_back(lm_->embed(ids_cpu[r]));
       row_mask.push_back(mask[r]);
       if (with_labels) row_labels.push_back(batch.labels[r].to(at::kLong));
+      if (with_weights) row_weights.push_back(batch.label_weights[r].to(at::kFloat));
     } else {
       if (!image_tokens.defined())
         throw std::invalid_argument("Vlm::forward: a row has an image placeholder but no image");
@@ -246,6 +258,11 @@ VlmOutput Vlm::forward(const VlmBatch& batch) const {
             at::cat({l.narrow(0, 0, at_pos), at::full({n}, kIgnoreIndex, at::kLong),
                      l.narrow(0, at_pos + 1, t - at_pos - 1)}));
       }
+      if (with_weights) {
+        at::Tensor w = batch.label_weights[r].to(at::kFloat);
+        row_weights.push_back(at::cat({w.narrow(0, 0, at_pos), at::zeros({n}, at::kFloat),
+                                       w.narrow(0, at_pos + 1, t - at_pos - 1)}));
+      }
     }
     longest = std::max(longest, row_embeds.back().size(0));
   }
@@ -258,6 +275,7 @@ VlmOutput Vlm::forward(const VlmBatch& batch) const {
     row_mask[r] = at::cat({row_mask[r], at::zeros({pad}, at::kBool)});
     if (with_labels)
       row_labels[r] = at::cat({row_labels[r], at::full({pad}, kIgnoreIndex, at::kLong)});
+    if (with_weights) row_weights[r] = at::cat({row_weights[r], at::zeros({pad}, at::kFloat)});
   }
   VlmOutput out;
   at::Tensor embeds = at::stack(row_embeds);
@@ -269,7 +287,8 @@ VlmOutput Vlm::forward(const VlmBatch& batch) const {
   out.logits = lm_->logits(hidden);
   if (with_labels) {
     out.labels = at::stack(row_labels);
-    out.loss = next_token_loss(out.logits, out.labels);
+    out.loss = with_weights ? weighted_next_token_loss(out.logits, out.labels, at::stack(row_weights))
+                            : next_token_loss(out.logits, out.labels);
   }
   return out;
 }

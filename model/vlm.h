@@ -43,6 +43,9 @@ struct VlmBatch {
   at::Tensor attention_mask;  // (B, T) 1 real / 0 padding; undefined: every token real
   at::Tensor labels;          // (B, T) int64 targets aligned with input_ids, -100 ignored; optional
   at::Tensor pixel_values;    // (B, 3, H, W) float; undefined when no row has an image
+  // (B, T) float per-token loss weights aligned with labels; undefined: every label weighs 1.
+  // Training uses it to weigh the decision (the action answer) above the other answers.
+  at::Tensor label_weights;
 };
 
 struct VlmOutput {
@@ -55,6 +58,10 @@ struct VlmOutput {
 // Mean next-token cross entropy (logits[:, t] predicts labels[:, t + 1], as HF shifts) over
 // labelled positions.
 at::Tensor next_token_loss(const at::Tensor& logits, const at::Tensor& labels);
+// The same with per-position weights (B, T') aligned with labels: sum(w * ce) / sum(w) over
+// labelled positions.
+at::Tensor weighted_next_token_loss(const at::Tensor& logits, const at::Tensor& labels,
+                                    const at::Tensor& weights);
 // Per row (B): sum (or mean, `average`) over labelled positions of log p(label | prefix).
 at::Tensor sequence_log_probs(const at::Tensor& logits, const at::Tensor& labels,
                               bool average = false);

@@ -3,6 +3,7 @@
 #include <chrono>
 #include <filesystem>
 
+#include "agents/planning/route_words.h"
 #include "model/esocialnav.h"
 #include "sim/core/input_error.h"
 #include "sim/core/rng.h"
@@ -68,6 +69,12 @@ class EsocialnavPolicy : public Policy {
                                       "embedded model into model/weights/esocialnav-tiny/; "
                                       "see docs/model.md)");
     }
+    try {
+      check_observation_kinds(model_->prompt_observation());
+    } catch (const std::invalid_argument& e) {
+      throw InputError({dir + "/config.json", 0, 0},
+                       std::string("socnav_prompt_observation: ") + e.what());
+    }
   }
 
   std::string name() const override { return "esocialnav"; }
@@ -87,7 +94,7 @@ class EsocialnavPolicy : public Policy {
       gen.deadline = std::chrono::steady_clock::now() +
                      std::chrono::microseconds(static_cast<long long>(budget_s_ * 1e6));
     model::AskTimings t;
-    std::vector<std::string> answers = model_->ask_dialog(*obs.image, questions_, gen, &t);
+    std::vector<std::string> answers = model_->ask_dialog(*obs.image, prompt(obs), gen, &t);
     d.text = action_turn_ < answers.size() ? answers[action_turn_] : std::string();
     d.timings_ms = {{"image_ms", t.image_ms},           {"prefill_ms", t.prefill_ms},
                     {"decode_ms", t.decode_ms},         {"total_ms", t.total_ms},
@@ -107,7 +114,20 @@ class EsocialnavPolicy : public Policy {
   }
 
  private:
+  // The questions of this decision: a model trained with observation sentences gets them
+  // before its first question, exactly as the dataset wrote them.
+  std::vector<std::string> prompt(const Observation& obs) {
+    const std::vector<std::string>& kinds = model_->prompt_observation();
+    if (kinds.empty()) return questions_;
+    if (!route_) route_ = std::make_unique<RouteField>(
+                     robot_route_field(obs.scenario, obs.snapshot.robot.radius));
+    std::vector<std::string> q = questions_;
+    q.front() = observation_text(kinds, *route_, obs.snapshot.robot) + "\n" + q.front();
+    return q;
+  }
+
   std::unique_ptr<model::EsocialnavModel> model_;
+  std::unique_ptr<RouteField> route_;  // built at the first decision (the scenario's map)
   std::vector<std::string> questions_;
   size_t action_turn_ = 0;
   model::GenerationOptions generation_;

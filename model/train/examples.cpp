@@ -56,6 +56,7 @@ std::vector<DialogSample> read_conversations(const std::string& path) {
     DialogSample s;
     s.id = string_field(e, "id", path, i);
     s.image = string_field(e, "image", path, i);
+    if (e.contains("observation")) s.observation = string_field(e, "observation", path, i);
     auto conv = e.find("conversations");
     if (conv == e.end() || !conv->is_array() || conv->empty() || conv->size() % 2 != 0)
       throw InputError({path, 0, 0}, "entry " + std::to_string(i) + " (" + s.id +
@@ -109,7 +110,7 @@ EncodedText encode_dialog(const Tokenizer& tok, const std::vector<QaTurn>& turns
                           bool task_prompt) {
   TokenizedPrompt p = tokenize_segments(
       tok, render_segments(chat_template("phi"), chat_turns(turns), prompt_options(task_prompt)), image_token_id);
-  return {std::move(p.ids), std::move(p.labels)};
+  return {std::move(p.ids), std::move(p.labels), {}};
 }
 
 std::vector<int> encode_prompt(const Tokenizer& tok, const std::string& question, int image_token_id,

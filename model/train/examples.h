@@ -26,6 +26,9 @@ struct DialogSample {
   std::string id;
   std::string image;     // path relative to the dataset folder
   std::vector<QaTurn> turns;
+  // The observation sentences the first question opens with (after "<image>\n"), when the
+  // dataset was exported with --observation; single-question prompts need them too.
+  std::string observation;
 };
 
 struct PreferenceSample {
@@ -42,6 +45,7 @@ std::vector<PreferenceSample> read_preferences(const std::string& path); // dpo.
 struct EncodedText {
   std::vector<int> ids;     // image placeholder = image_token_id
   std::vector<int> labels;  // same length, -100 where no loss
+  std::vector<float> weights;  // empty, or same length: per-token loss weights (training)
 };
 
 // The training text of a dialog (answers labelled). `task_prompt` prepends the ESocialNav task

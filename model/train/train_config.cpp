@@ -151,7 +151,7 @@ TrainConfig parse_train_config(const std::string& yaml, const std::string& name)
   if (root.has("model")) {
     Node m = root.child("model");
     m.check_keys({"image_size", "patch_size", "vision", "lm", "max_positions", "partial_rotary_factor",
-                  "projector", "vision_feature_layer"});
+                  "projector", "vision_feature_layer", "observation"});
     ModelSizes& s = c.model;
     read_int(m, "image_size", s.image_size, 8, 1024);
     read_int(m, "patch_size", s.patch_size, 1, 256);
@@ -159,6 +159,21 @@ TrainConfig parse_train_config(const std::string& yaml, const std::string& name)
     read_number(m, "partial_rotary_factor", s.partial_rotary_factor, 0.01, 1);
     read_string(m, "projector", s.projector, {"mlp2x_gelu", "mlp3x_gelu", "linear"});
     read_int(m, "vision_feature_layer", s.vision_feature_layer, -64, 64);
+    if (m.has("observation")) {
+      Node o = m.child("observation");
+      if (!o.node.IsSequence()) o.fail("expected a list of observation kinds (route, speed)");
+      for (size_t i = 0; i < o.node.size(); ++i) {
+        const Node k{o.node[i], o.path + "[" + std::to_string(i) + "]", o.file};
+        // The kinds agents/planning/route_words.h writes (model/ may not depend on agents).
+        const std::string kind = k.scalar<std::string>("an observation kind");
+        if (kind != "route" && kind != "speed") k.fail("expected route or speed, got '" + kind + "'");
+        for (const auto& seen : s.observation)
+          if (seen == kind) k.fail("'" + kind + "' is listed twice");
+        s.observation.push_back(kind);
+      }
+      const YAML::Mark mark = o.node.Mark();
+      s.observation_where = {name, mark.is_null() ? 0 : mark.line + 1, mark.is_null() ? 0 : mark.column + 1};
+    }
     for (const char* part : {"vision", "lm"}) {
       if (!m.has(part)) continue;
       Node p = m.child(part);
@@ -181,7 +196,10 @@ TrainConfig parse_train_config(const std::string& yaml, const std::string& name)
   }
   if (root.has("foundation")) {
     Node f = root.child("foundation");
-    f.check_keys({"vision", "lm", "embed_dim", "text_hidden", "text_layers", "text_heads", "caption_tokens"});
+    f.check_keys({"vision", "lm", "embed_dim", "text_hidden", "text_layers", "text_heads", "caption_tokens",
+                  "objective", "mirror"});
+    read_bool(f, "mirror", c.foundation.mirror);
+    read_string(f, "objective", c.foundation.objective, {"siglip", "facts"});
     read_optim(f, "vision", c.foundation.vision);
     read_optim(f, "lm", c.foundation.lm);
     read_int(f, "embed_dim", c.foundation.embed_dim, 4, 8192);
@@ -193,7 +211,8 @@ TrainConfig parse_train_config(const std::string& yaml, const std::string& name)
   if (root.has("sft")) {
     Node s = root.child("sft");
     s.check_keys({"variant", "epochs", "lr", "warmup", "weight_decay", "batch", "grad_clip",
-                  "max_steps", "lora", "single_turn"});
+                  "max_steps", "lora", "single_turn", "action_weight"});
+    read_number(s, "action_weight", c.sft.action_weight, 0.01, 1000);
     read_string(s, "variant", c.sft.variant, {"projector", "projector+lora", "projector+lora+vision"});
     read_string(s, "single_turn", c.sft.single_turn, {"none", "action", "all"});
     read_optim_fields(s, c.sft.optim);  // the optimiser keys sit directly in the stage block

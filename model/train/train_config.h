@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include "sim/core/input_error.h"
+
 namespace socnav::model::train {
 
 struct OptimConfig {
@@ -37,6 +39,11 @@ struct ModelSizes {
   double partial_rotary_factor = 0.5;
   std::string projector = "mlp2x_gelu";
   int vision_feature_layer = -2;
+  // Observation sentences the first question carries ("route", "speed"; written by the dataset
+  // export's --observation, docs/dataset.md). The dataset must have them; the checkpoint's
+  // config.json records them so inference writes the same prompt.
+  std::vector<std::string> observation;
+  SourceLocation observation_where;  // of the key, for "the dataset lacks it" errors
 };
 
 struct TokenizerSettings {
@@ -51,6 +58,11 @@ struct FoundationSettings {
   int embed_dim = 128;          // shared image-text embedding width
   int text_hidden = 128, text_layers = 2, text_heads = 4;  // the caption encoder (SigLIP only)
   int caption_tokens = 96;      // captions are cut to this many tokens
+  // Stage-0 vision objective. siglip: the sigmoid image-caption loss (captions: the perception
+  // answers). facts: supervised heads on the features the VLM reads (its feature layer, mean
+  // over patches): each fact of samples.jsonl (sim/dataset/facts.h) and the teacher's action.
+  std::string objective = "siglip";
+  bool mirror = false;  // facts: every other epoch sees the frames flipped, targets mirrored
 };
 
 struct SftSettings {
@@ -59,6 +71,10 @@ struct SftSettings {
   LoraSettings lora;
   // Extra single-question examples besides the five-turn dialogs: none | action | all.
   std::string single_turn = "none";
+  // Loss weight of the action answer's tokens relative to every other answer token (1: plain
+  // next-token loss over all answers, the paper's). The decision is a few tokens of a long
+  // five-turn dialog; a weight > 1 makes it count.
+  double action_weight = 1.0;
 };
 
 struct DpoSettings {

@@ -120,8 +120,57 @@ VlmConfig vlm_config(const TrainConfig& c, const Tokenizer& tok) {
   v.vision_feature_layer = s.vision_feature_layer;
   v.model_max_length = s.max_positions;
   v.chat_template = "phi";
+  v.prompt_observation = s.observation;
   v.validate(c.source);
   return v;
+}
+
+// ---- dataset manifest ----------------------------------------------------------------------------
+
+Json read_json_file(const fs::path& p) {
+  std::ifstream in(p);
+  if (!in) throw InputError({p.string(), 0, 0}, "cannot open");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const std::string text = ss.str();
+  try {
+    return Json::parse(text);
+  } catch (const Json::parse_error& e) {
+    throw InputError(json_error_location(p.string(), text, e.byte), e.what());
+  }
+}
+
+std::string join_words(const std::vector<std::string>& words) {
+  std::string out;
+  for (const auto& w : words) out += (out.empty() ? "" : ",") + w;
+  return out;
+}
+
+// The observation the config names must be exactly what the dataset's prompts carry: a model
+// trained on prompts with route words must be asked with them, and one without never is.
+void check_observation(const TrainConfig& c) {
+  std::vector<std::string> have;
+  const fs::path manifest = fs::path(c.data) / "dataset.json";
+  if (fs::exists(manifest)) {
+    const Json m = read_json_file(manifest);
+    if (m.contains("observation")) {
+      if (!m["observation"].is_array()) throw InputError({manifest.string(), 0, 0}, "'observation': expected a list");
+      for (const auto& k : m["observation"]) {
+        if (!k.is_string()) throw InputError({manifest.string(), 0, 0}, "'observation': expected strings");
+        have.push_back(k.get<std::string>());
+      }
+    }
+  }
+  if (have == c.model.observation) return;
+  const SourceLocation where = c.model.observation.empty() ? SourceLocation{c.source, 0, 0}
+                                                           : c.model.observation_where;
+  for (const auto& kind : c.model.observation)
+    if (std::find(have.begin(), have.end(), kind) == have.end())
+      throw InputError(where, "key 'model.observation': the dataset " + c.data + " has no '" + kind +
+                                  "' observation (export it with `socnav dataset ... --observation " +
+                                  join_words(c.model.observation) + "`)");
+  throw InputError(where, "key 'model.observation': the dataset " + c.data + "'s prompts carry [" +
+                              join_words(have) + "]; list exactly those");
 }
 
 // ---- optimiser --------------------------------------------------------------------------------
@@ -217,6 +266,7 @@ struct Loop {
   int checkpoint_every = 200;
   std::vector<std::string> extra_columns;
   std::function<StepStats(const std::vector<long>& batch)> step;
+  long epoch = 0;  // of the step being run (set by run_loop; per-epoch augmentation reads it)
 };
 
 struct LoopResult {
@@ -317,6 +367,7 @@ LoopResult run_loop(Loop& loop, AdamW& opt, const RunOptions& options, bool rest
       return result;
     }
     const long epoch = s / per_epoch, in_epoch = s % per_epoch;
+    loop.epoch = epoch;
     if (in_epoch == 0) epoch_loss = 0, epoch_steps = 0;
     const std::vector<long> order = epoch_order(loop.examples, loop.seed, loop.name, epoch);
     std::vector<long> idx(order.begin() + in_epoch * batch,
@@ -420,13 +471,14 @@ class PixelCache {
 // Right-padded (B, T) ids / labels / mask from encoded rows.
 struct PaddedBatch {
   Tensor ids, labels, mask;
+  Tensor weights;  // (B, T) float when every row has weights, else undefined
 };
 PaddedBatch pad_rows(const std::vector<const EncodedText*>& rows, int pad_id) {
   size_t longest = 0;
   for (const auto* r : rows) longest = std::max(longest, r->ids.size());
   const int64_t b = static_cast<int64_t>(rows.size()), t = static_cast<int64_t>(longest);
   PaddedBatch out{torch::full({b, t}, pad_id, torch::kLong), torch::full({b, t}, -100, torch::kLong),
-                  torch::zeros({b, t}, torch::kLong)};
+                  torch::zeros({b, t}, torch::kLong), Tensor()};
   auto ids = out.ids.accessor<int64_t, 2>(), labels = out.labels.accessor<int64_t, 2>(), mask = out.mask.accessor<int64_t, 2>();
   for (int64_t r = 0; r < b; ++r)
     for (size_t i = 0; i < rows[r]->ids.size(); ++i) {
@@ -434,7 +486,39 @@ PaddedBatch pad_rows(const std::vector<const EncodedText*>& rows, int pad_id) {
       labels[r][i] = rows[r]->labels[i];
       mask[r][i] = 1;
     }
+  bool weighted = true;
+  for (const auto* r : rows) weighted = weighted && r->weights.size() == r->ids.size();
+  if (weighted) {
+    out.weights = torch::zeros({b, t}, torch::kFloat);
+    auto w = out.weights.accessor<float, 2>();
+    for (int64_t r = 0; r < b; ++r)
+      for (size_t i = 0; i < rows[r]->weights.size(); ++i) w[r][i] = rows[r]->weights[i];
+  }
   return out;
+}
+
+bool is_action_question(const std::string& question) {
+  return question.find("What should the robot do?") != std::string::npos;
+}
+
+// Per-token loss weights of an encoded dialog: `weight` on the tokens of the action answer, 1 on
+// every other token. A turn's tokens are found by encoding the dialog up to it (the template
+// tokenises turn by turn, so each prefix dialog is a prefix of the ids).
+std::vector<float> action_weights(const Tokenizer& tok, const std::vector<QaTurn>& turns, const EncodedText& full,
+                                  int image_token, bool task_prompt, double weight) {
+  std::vector<float> w(full.ids.size(), 1.0f);
+  size_t before = 0;
+  for (size_t q = 0; q < turns.size(); ++q) {
+    const std::vector<QaTurn> prefix(turns.begin(), turns.begin() + static_cast<long>(q) + 1);
+    const size_t upto = q + 1 == turns.size() ? full.ids.size()
+                                              : encode_dialog(tok, prefix, image_token, task_prompt).ids.size();
+    if (upto > full.ids.size()) throw std::logic_error("action_weights: a dialog prefix is longer than the dialog");
+    if (is_action_question(turns[q].question))
+      for (size_t i = before; i < upto; ++i)
+        if (full.labels[i] != -100) w[i] = static_cast<float>(weight);
+    before = upto;
+  }
+  return w;
 }
 
 // ---- stage 0: SigLIP image-text pre-training ---------------------------------------------------
@@ -455,12 +539,146 @@ struct SiglipModel : torch::nn::Module {
   Tensor logit_scale, logit_bias;
 };
 
+// ---- stage 0, objective "facts": supervised heads on the features the VLM reads ---------------
+
+// A frame's targets from samples.jsonl: the annotator's yes/no facts and the teacher's action.
+struct FrameTargets {
+  std::vector<float> facts;
+  std::string action;
+};
+
+std::map<std::string, FrameTargets> read_frame_targets(const TrainConfig& c, std::vector<std::string>& fact_names) {
+  const fs::path manifest = data_file(c, "dataset.json");
+  const Json m = read_json_file(manifest);
+  if (!m.contains("fact_names") || !m["fact_names"].is_array() || m["fact_names"].empty())
+    throw InputError({c.source, 0, 0}, "key 'foundation.objective': facts needs a dataset with per-frame "
+                                       "facts (" + manifest.string() + " has no 'fact_names'; re-export it)");
+  for (const auto& n : m["fact_names"]) fact_names.push_back(n.get<std::string>());
+  const fs::path samples = data_file(c, "samples.jsonl");
+  std::ifstream in(samples);
+  std::map<std::string, FrameTargets> out;
+  std::string line;
+  int line_no = 0;
+  while (std::getline(in, line)) {
+    ++line_no;
+    if (line.empty()) continue;
+    Json j = Json::parse(line, nullptr, false);
+    if (j.is_discarded() || !j.is_object() || !j.contains("id") || !j.contains("facts") ||
+        !j["facts"].is_array() || j["facts"].size() != fact_names.size() || !j.contains("action"))
+      throw InputError({samples.string(), line_no, 1}, "expected {id, action, facts: [" +
+                                                          std::to_string(fact_names.size()) + " x 0/1]}");
+    FrameTargets t;
+    for (const auto& v : j["facts"]) {
+      if (!v.is_number()) throw InputError({samples.string(), line_no, 1}, "'facts': expected numbers");
+      t.facts.push_back(v.get<float>());
+    }
+    t.action = j["action"].get<std::string>();
+    out[j["id"].get<std::string>()] = std::move(t);
+  }
+  return out;
+}
+
+// The left-right mirror of a name ("person_left_close" <-> "person_right_close", "turn left"
+// <-> "turn right"): a frame flipped left to right shows the mirrored facts and action.
+std::string mirror_words(const std::string& text) {
+  std::string out;
+  for (size_t i = 0; i < text.size();) {
+    if (text.compare(i, 4, "left") == 0) out += "right", i += 4;
+    else if (text.compare(i, 5, "right") == 0) out += "left", i += 5;
+    else out += text[i++];
+  }
+  return out;
+}
+
+struct FactsHeads : torch::nn::Module {
+  FactsHeads(int hidden, int facts, int actions) {
+    fact_head = register_module("fact_head", torch::nn::Linear(hidden, facts));
+    action_head = register_module("action_head", torch::nn::Linear(hidden, actions));
+  }
+  torch::nn::Linear fact_head{nullptr}, action_head{nullptr};
+};
+
+// Trains `tower` (built with the layers the VLM runs) so that its selected features, averaged over
+// patches, tell each fact (binary cross-entropy) and the teacher's action (cross-entropy). With
+// `mirror`, every other epoch sees each frame flipped left to right with mirrored targets.
+LoopResult train_vision_facts(const TrainConfig& c, const VlmConfig& vc, VisionTower& tower,
+                              const std::vector<DialogSample>& dialogs, PixelCache& pixels,
+                              const fs::path& dir, const RunOptions& o) {
+  std::vector<std::string> fact_names;
+  const std::map<std::string, FrameTargets> targets = read_frame_targets(c, fact_names);
+  std::map<std::string, long> action_index;
+  for (const auto& d : dialogs) {
+    auto it = targets.find(d.id);
+    if (it == targets.end())
+      throw InputError({(fs::path(c.data) / "samples.jsonl").string(), 0, 0}, "no sample '" + d.id + "'");
+    action_index.emplace(it->second.action, 0);
+  }
+  long next = 0;
+  for (auto& [a, i] : action_index) i = next++;
+  std::vector<long> fact_mirror(fact_names.size());
+  for (size_t k = 0; k < fact_names.size(); ++k) {
+    auto m = std::find(fact_names.begin(), fact_names.end(), mirror_words(fact_names[k]));
+    fact_mirror[k] = m == fact_names.end() ? static_cast<long>(k) : m - fact_names.begin();
+  }
+  torch::manual_seed(sim::derive_seed(c.seed, "foundation/facts/init"));
+  auto heads = std::make_shared<FactsHeads>(vc.vision.hidden_size, static_cast<int>(fact_names.size()),
+                                            static_cast<int>(action_index.size()));
+  AdamW opt;
+  opt.params = trainable(tower);
+  for (auto& p : trainable(*heads)) opt.params.emplace_back("heads." + p.first, p.second);
+  const long n = static_cast<long>(dialogs.size());
+  Loop loop;
+  loop.name = "foundation-vision-facts";
+  loop.dir = dir / "vision";
+  loop.optim = c.foundation.vision;
+  loop.examples = n;
+  loop.seed = c.seed;
+  loop.checkpoint_every = c.checkpoint_every;
+  loop.extra_columns = {"fact_accuracy", "action_accuracy"};
+  loop.step = [&](const std::vector<long>& idx) {
+    const bool mirrored = c.foundation.mirror && loop.epoch % 2 == 1;
+    std::vector<std::string> images;
+    std::vector<float> fact_rows;
+    std::vector<int64_t> actions;
+    for (long i : idx) {
+      const FrameTargets& t = targets.at(dialogs[i].id);
+      images.push_back(dialogs[i].image);
+      for (size_t k = 0; k < t.facts.size(); ++k)
+        fact_rows.push_back(t.facts[static_cast<size_t>(mirrored ? fact_mirror[k] : static_cast<long>(k))]);
+      auto a = action_index.find(mirrored ? mirror_words(t.action) : t.action);
+      actions.push_back(a == action_index.end() ? -100 : a->second);  // no mirrored class: facts only
+    }
+    Tensor px = pixels.batch(images);
+    if (mirrored) px = px.flip({3});
+    Tensor features = select_image_features(tower.forward(px), vc).mean(1);  // (B, hidden)
+    const int64_t b = static_cast<int64_t>(idx.size());
+    Tensor fact_target = torch::from_blob(fact_rows.data(), {b, static_cast<int64_t>(fact_names.size())}, torch::kFloat).clone();
+    Tensor action_target = torch::from_blob(actions.data(), {b}, torch::kLong).clone();
+    Tensor fact_logits = heads->fact_head(features), action_logits = heads->action_head(features);
+    Tensor loss = torch::binary_cross_entropy_with_logits(fact_logits, fact_target) +
+                  torch::nn::functional::cross_entropy(action_logits, action_target,
+                                                       torch::nn::functional::CrossEntropyFuncOptions().ignore_index(-100));
+    loss.backward();
+    StepStats st{loss.item<double>(), {}};
+    torch::NoGradGuard guard;
+    st.extra["fact_accuracy"] = ((fact_logits > 0).to(torch::kFloat) == fact_target).to(torch::kFloat).mean().item<double>();
+    Tensor known = action_target.ne(-100);
+    st.extra["action_accuracy"] = (action_logits.argmax(1).eq(action_target) & known).sum().item<double>() /
+                                  std::max(1.0, known.sum().item<double>());
+    return st;
+  };
+  say(o, "foundation: vision facts on " + std::to_string(n) + " frames (" + std::to_string(fact_names.size()) +
+             " facts, " + std::to_string(action_index.size()) + " actions)");
+  return run_loop(loop, opt, o, o.restart);
+}
+
 }  // namespace
 
 std::string sft_dir_name(const std::string& variant) { return "sft-" + variant; }
 std::string dpo_dir_name(const DpoSettings& dpo) { return "dpo-" + dpo.loss; }
 
 StageResult train_tokenizer(const TrainConfig& c, const RunOptions& o) {
+  check_observation(c);
   const auto t0 = Clock::now();
   const fs::path dir = fs::path(c.out) / "tokenizer";
   if (stage_done(dir, o.restart)) return skipped("tokenizer", dir, o);
@@ -487,6 +705,7 @@ StageResult train_tokenizer(const TrainConfig& c, const RunOptions& o) {
 }
 
 StageResult train_foundation(const TrainConfig& c, const RunOptions& o) {
+  check_observation(c);
   configure_cpu_runtime(c.threads);
   const fs::path dir = fs::path(c.out) / "foundation";
   if (stage_done(dir, o.restart)) return skipped("foundation", dir, o);
@@ -500,8 +719,19 @@ StageResult train_foundation(const TrainConfig& c, const RunOptions& o) {
   result.stage = "foundation";
   result.output = dir.string();
 
-  // (a) ViT + caption encoder with the SigLIP sigmoid loss. Captions: the perception answers.
-  {
+  // (a) The ViT: supervised facts and action (objective facts), or with a caption encoder and the
+  // SigLIP sigmoid loss (objective siglip; captions: the perception answers).
+  if (c.foundation.objective == "facts") {
+    torch::manual_seed(sim::derive_seed(c.seed, "foundation/vision/init"));
+    auto tower = std::make_shared<VisionTower>(vc.vision, vc.layers_to_run());
+    init_module(*tower, 0.02, sim::derive_seed(c.seed, "foundation/vision"));
+    tower->train(true);
+    LoopResult lr = train_vision_facts(c, vc, *tower, dialogs, pixels, dir, o);
+    if (!lr.complete) return interrupted("foundation", dir, lr);
+    save_module(*tower, (dir / "vision.safetensors").string());
+    result.steps += lr.steps;
+    result.final_loss = lr.last_epoch_loss;
+  } else {
     const FoundationSettings& f = c.foundation;
     LmConfig text = lm_config(c.model, *tok, f.text_hidden, f.text_layers, f.text_heads, 4 * f.text_hidden);
     torch::manual_seed(sim::derive_seed(c.seed, "foundation/vision/init"));
@@ -608,7 +838,8 @@ StageResult train_foundation(const TrainConfig& c, const RunOptions& o) {
     result.steps += lr.steps;
   }
   result.seconds = seconds_since(t0);
-  mark_done(dir, result, {{"vision", optim_json(c.foundation.vision)}, {"lm", optim_json(c.foundation.lm)}});
+  mark_done(dir, result, {{"vision", optim_json(c.foundation.vision)}, {"lm", optim_json(c.foundation.lm)},
+                          {"objective", c.foundation.objective}, {"mirror", c.foundation.mirror}});
   return result;
 }
 
@@ -647,6 +878,7 @@ StageResult finish_vlm_stage(const std::string& stage, const TrainConfig& c, con
 }  // namespace
 
 StageResult train_sft(const TrainConfig& c, const RunOptions& o) {
+  check_observation(c);
   configure_cpu_runtime(c.threads);
   const SftSettings& s = c.sft;
   const fs::path dir = fs::path(c.out) / sft_dir_name(s.variant);
@@ -676,15 +908,21 @@ StageResult train_sft(const TrainConfig& c, const RunOptions& o) {
   auto dialogs = read_conversations(data_file(c, "sft.json").string());
   std::vector<EncodedText> texts;
   std::vector<std::string> images;
+  auto encode = [&](const std::vector<QaTurn>& turns) {
+    EncodedText e = encode_dialog(*tok, turns, vc.image_token_index, c.task_prompt);
+    if (s.action_weight != 1.0) e.weights = action_weights(*tok, turns, e, vc.image_token_index, c.task_prompt, s.action_weight);
+    return e;
+  };
   for (const auto& d : dialogs) {
-    texts.push_back(encode_dialog(*tok, d.turns, vc.image_token_index, c.task_prompt));
+    texts.push_back(encode(d.turns));
     images.push_back(d.image);
     for (size_t q = 0; q < d.turns.size(); ++q) {
-      const bool action = d.turns[q].question.find("What should the robot do?") != std::string::npos;
-      if (s.single_turn == "all" || (s.single_turn == "action" && action)) {
+      if (s.single_turn == "all" || (s.single_turn == "action" && is_action_question(d.turns[q].question))) {
         QaTurn t = d.turns[q];
-        if (t.question.find(kImageTag) == std::string::npos) t.question = std::string(kImageTag) + "\n" + t.question;
-        texts.push_back(encode_dialog(*tok, {t}, vc.image_token_index, c.task_prompt));
+        // Asked alone, the question opens the prompt: the image and the observation go first.
+        if (t.question.find(kImageTag) == std::string::npos)
+          t.question = std::string(kImageTag) + "\n" + (d.observation.empty() ? "" : d.observation + "\n") + t.question;
+        texts.push_back(encode({t}));
         images.push_back(d.image);
       }
     }
@@ -708,7 +946,7 @@ StageResult train_sft(const TrainConfig& c, const RunOptions& o) {
     std::vector<std::string> ims;
     for (long i : idx) rows.push_back(&texts[i]), ims.push_back(images[i]);
     PaddedBatch pb = pad_rows(rows, tok->eos_id);
-    VlmBatch batch{pb.ids, pb.mask, pb.labels, pixels.batch(ims)};
+    VlmBatch batch{pb.ids, pb.mask, pb.labels, pixels.batch(ims), pb.weights};
     Tensor loss = vlm->forward(batch).loss;
     loss.backward();
     return StepStats{loss.item<double>(), {}};
@@ -720,6 +958,7 @@ StageResult train_sft(const TrainConfig& c, const RunOptions& o) {
   Json settings = optim_json(s.optim);
   settings["variant"] = s.variant;
   settings["single_turn"] = s.single_turn;
+  settings["action_weight"] = s.action_weight;
   settings["examples"] = texts.size();
   return finish_vlm_stage("sft", c, dir, *vlm, lr, t0, settings);
 }
@@ -759,7 +998,7 @@ StageResult train_dpo(const TrainConfig& c, const RunOptions& o) {
     for (long i : idx) rows.push_back(&chosen[i]), ims.push_back(prefs[i].image);
     for (long i : idx) rows.push_back(&rejected[i]), ims.push_back(prefs[i].image);
     PaddedBatch pb = pad_rows(rows, tok->eos_id);
-    VlmBatch batch{pb.ids, pb.mask, pb.labels, pixels.batch(ims)};
+    VlmBatch batch{pb.ids, pb.mask, pb.labels, pixels.batch(ims), Tensor()};
     VlmOutput out = vlm->forward(batch);
     return sequence_log_probs(out.logits, out.labels, false);
   };

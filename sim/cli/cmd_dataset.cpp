@@ -64,6 +64,7 @@ int run(DatasetArgs& a) {
   else if (a.dpo == "action") a.options.dpo_scope = sim::dataset::DpoScope::kAction;
   else throw UsageError("--dpo must be 'action' or 'all', not '" + a.dpo + "'");
   a.options.annotator.vary_wording = !a.fixed_wording;
+  if (!a.options.driver.empty()) a.options.driver_frames = default_frame_renderer(a.options.seed);
   scenarios::Suite suite = load_suite_or_scenario(a.suite);
   Progress progress("dataset", a.options.samples);
   sim::dataset::ExportSummary s;
@@ -105,6 +106,16 @@ CommandRegistrar reg("dataset", [](CLI::App& app) -> std::function<int()> {
   cmd->add_option("--max-described", o.annotator.max_described, "People described individually")
       ->capture_default_str();
   cmd->add_flag("--fixed-wording", args->fixed_wording, "Always the first phrasing (no variation)");
+  cmd->add_option("--driver", o.driver,
+                  "DAgger: the policy that drives while the teacher labels (e.g. esocialnav; "
+                  "default: the teacher drives)");
+  cmd->add_option("--driver-model", o.driver_model, "Checkpoint folder of a model-backed driver");
+  cmd->add_flag("--append", o.append,
+                "Add --samples train frames to the earlier export in --out (DAgger rounds)");
+  cmd->add_option("--observation", o.observation,
+                  "Sentences before the first question: route, speed (comma-separated; "
+                  "default none: the image alone)")
+      ->delimiter(',');
   return [args] { return run(*args); };
 });
 

@@ -56,6 +56,7 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 struct Item {
   std::string question_id, image, question, reference, answer, category;
+  std::string observation;  // the sample's observation sentences (asked before the question)
   double ms = 0;
 };
 
@@ -134,7 +135,12 @@ int run(const EvalArgs& a) {
       std::string qtext = d.turns[q].question;
       const std::string tag = "<image>\n";
       if (qtext.rfind(tag, 0) == 0) qtext = qtext.substr(tag.size());
+      // The first question carries the observation in test.json; each question here is asked
+      // alone, so the observation is added below for a model that reads it.
+      if (!d.observation.empty() && qtext.rfind(d.observation + "\n", 0) == 0)
+        qtext = qtext.substr(d.observation.size() + 1);
       it.question = qtext;
+      it.observation = d.observation;
       it.reference = d.turns[q].answer;
       items.push_back(std::move(it));
     }
@@ -145,6 +151,14 @@ int run(const EvalArgs& a) {
   lo.threads = a.threads;
   lo.task_system_prompt = a.task_prompt;
   auto m = model::EsocialnavModel::load(model_dir, lo);
+  if (!m->prompt_observation().empty())
+    for (Item& it : items) {
+      if (it.observation.empty())
+        throw InputError({(data / "test.json").string(), 0, 0},
+                         "sample " + it.question_id + " has no 'observation', but the model reads one "
+                         "(export the test data with socnav dataset --observation)");
+      it.question = it.observation + "\n" + it.question;
+    }
   model::GenerationOptions go;
   go.max_new_tokens = a.max_new_tokens;
   Progress progress("eval-model", static_cast<long>(items.size()));

@@ -4,15 +4,19 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <set>
+#include <sstream>
 #include <stdexcept>
 
 #include <nlohmann/json.hpp>
 
+#include "agents/planning/route_words.h"
 #include "agents/policies/policy.h"
 #include "model/train/png_image.h"
 #include "sim/core/rng.h"
 #include "sim/episode.h"
+#include "sim/dataset/facts.h"
 #include "sim/episode_output.h"
 
 namespace socnav::sim::dataset {
@@ -58,15 +62,76 @@ void prepare_out_dir(const std::string& dir) {
   fs::create_directories(fs::path(dir) / "images");
 }
 
-Json conversations(const Dialog& d) {
+// The text that opens a sample's first question: the image tag, then the observation sentences.
+std::string question_prefix(const std::string& observation) {
+  return "<image>\n" + (observation.empty() ? std::string() : observation + "\n");
+}
+
+Json conversations(const Dialog& d, const std::string& observation) {
   Json conv = Json::array();
   for (int q = 0; q < 5; ++q) {
     conv.push_back({{"from", "human"},
-                    {"value", (q == 0 ? std::string("<image>\n") : std::string()) + d.turns[q].question}});
+                    {"value", (q == 0 ? question_prefix(observation) : std::string()) + d.turns[q].question}});
     conv.push_back({{"from", "gpt"}, {"value", d.turns[q].answer}});
   }
   return conv;
 }
+
+Json read_json(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  if (!in) throw std::invalid_argument("--append: cannot read " + p.string());
+  std::stringstream ss;
+  ss << in.rdbuf();
+  Json j = Json::parse(ss.str(), nullptr, false);
+  if (j.is_discarded()) throw std::invalid_argument("--append: " + p.string() + " is not valid JSON");
+  return j;
+}
+
+std::string read_text(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  if (!in) throw std::invalid_argument("--append: cannot read " + p.string());
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// The files of the export being appended to (DAgger's aggregated data). Its frames must be
+// labelled by the same teacher and carry the same observation, or the data would mix prompts.
+Json read_earlier_export(const ExportOptions& o, const std::string& teacher, Json& sft, Json& test,
+                         Json& dpo, std::string& eval_lines, std::string& sample_lines) {
+  const fs::path dir(o.out_dir);
+  if (!fs::exists(dir / "dataset.json"))
+    throw std::invalid_argument("--append: " + o.out_dir + " holds no earlier dataset (dataset.json)");
+  Json manifest = read_json(dir / "dataset.json");
+  if (manifest.value("teacher", "") != teacher)
+    throw std::invalid_argument("--append: the earlier dataset's teacher is '" + manifest.value("teacher", "") +
+                                "', not '" + teacher + "'");
+  if (manifest.value("observation", Json::array()) != Json(o.observation))
+    throw std::invalid_argument("--append: the earlier dataset's observation is " +
+                                manifest.value("observation", Json::array()).dump() + ", not " +
+                                Json(o.observation).dump());
+  sft = read_json(dir / "sft.json");
+  test = read_json(dir / "test.json");
+  dpo = read_json(dir / "dpo.json");
+  if (!sft.is_array() || !test.is_array() || !dpo.is_array())
+    throw std::invalid_argument("--append: " + o.out_dir + " has malformed sft/test/dpo files");
+  eval_lines = read_text(dir / "eval.jsonl");
+  sample_lines = read_text(dir / "samples.jsonl");
+  return manifest;
+}
+
+// The earlier manifest with the new totals and this export listed under "appended".
+Json appended_manifest(const Json& earlier, const Json& now) {
+  Json m = earlier;
+  for (const char* key : {"train", "test", "action_counts"}) m[key] = now.at(key);
+  m["samples"] = now.at("train").get<long>() + now.at("test").get<long>();
+  m["episodes"] = earlier.value("episodes", 0L) + now.at("episodes").get<long>();
+  m["dpo_pairs"] = earlier.value("dpo_pairs", 0L) + now.at("dpo_pairs").get<long>();
+  Json round = {{"seed", now.at("seed")}, {"samples", now.at("samples")}, {"driver", now.at("driver")},
+                {"suite", now.at("suite")}, {"episodes", now.at("episodes")}};
+  if (!m.contains("appended")) m["appended"] = Json::array();
+  m["appended"].push_back(round);
+  return m;}
 
 }  // namespace
 
@@ -87,43 +152,67 @@ ExportSummary export_dataset(const scenarios::Suite& suite, const ExportOptions&
   if (!(o.max_action_share > 0.0 && o.max_action_share <= 1.0))
     throw std::invalid_argument("--max-action-share must be in (0, 1]");
   if (!render) throw std::invalid_argument("no renderer is built in: cannot draw dataset frames");
+  agents::check_observation_kinds(o.observation);
   const std::vector<EpisodeSlot> slots = unique_slots(suite);
   if (slots.empty()) throw std::invalid_argument("the suite has no episodes");
 
   ExportSummary summary;
   summary.teacher = o.teacher.empty() ? default_teacher() : o.teacher;
-  prepare_out_dir(o.out_dir);
-
+  summary.driver = o.driver.empty() ? summary.teacher : o.driver;
+  const bool dagger = summary.driver != summary.teacher;
   Json sft = Json::array(), test = Json::array(), dpo = Json::array();
   std::string eval_lines, sample_lines;
+  Json earlier;  // the earlier export's manifest when appending
+  if (o.append) {
+    earlier = read_earlier_export(o, summary.teacher, sft, test, dpo, eval_lines, sample_lines);
+    summary.train = static_cast<long>(sft.size());
+    summary.test = static_cast<long>(test.size());
+    const Json counts = earlier.value("action_counts", Json::object());
+    for (const auto& [action, n] : counts.items()) summary.action_counts[action] = n.get<long>();
+  } else {
+    prepare_out_dir(o.out_dir);
+  }
   bool used_ids = false, used_geometry = false;
-  long index = 0;
+  long index = summary.train + summary.test;  // next sample id
+  const long end = index + o.samples;
+  std::map<std::string, long> taken_per_action;  // this export's frames, for the share cap
   const long per_action_cap = std::max(
       1L, static_cast<long>(std::floor(o.max_action_share * static_cast<double>(o.samples) + 1e-9)));
   const std::uint64_t wording_base = derive_seed(o.seed, "dataset/wording");
   const std::uint64_t dpo_base = derive_seed(o.seed, "dataset/dpo");
 
-  for (int round = 0; round < o.max_rounds && index < o.samples; ++round) {
+  for (int round = 0; round < o.max_rounds && index < end; ++round) {
     const long before_round = index;
     for (const EpisodeSlot& slot : slots) {
-      if (index >= o.samples) break;
+      if (index >= end) break;
       // Whole episodes go to one split (frames of one episode are alike); an episode is a test
-      // episode while the test share is below its target.
-      const bool is_test = static_cast<double>(summary.test) <
+      // episode while the test share is below its target. Appended frames only train.
+      const bool is_test = !o.append && static_cast<double>(summary.test) <
                            (1.0 - o.split) * static_cast<double>(summary.train + summary.test) - 1e-9;
       const std::uint64_t episode_seed =
           derive_seed(o.seed, "dataset/episode/" + slot.key + "/" + std::to_string(round));
       scenarios::Scenario scenario = scenarios::materialise(*slot.spec);
       RunOptions run;
-      run.policy = summary.teacher;
+      run.policy = summary.driver;
       run.seed = episode_seed;
+      run.model_dir = o.driver_model;
+      run.render_frame = o.driver_frames;
+      // Under DAgger the teacher only labels: asked about the state the driver reached.
+      std::unique_ptr<agents::Policy> teacher;
+      if (dagger)
+        teacher = agents::make_policy(
+            summary.teacher,
+            scenario.policy.name == summary.teacher ? scenario.policy : scenarios::PolicySpec{summary.teacher, {}},
+            scenario, agents::PolicyOptions{});
       long decision = 0, taken = 0;
-      run.on_decision = [&](const Snapshot& snap, const agents::Decision& dec,
+      std::optional<agents::RouteField> route;  // built at the first frame that needs words
+      run.on_decision = [&](const Snapshot& snap, const agents::Decision& driven,
                             const agents::Trajectory&, const Image&) {
         const long k = decision++;
         if (k < o.skip_decisions || (k - o.skip_decisions) % o.stride != 0) return;
-        if (taken >= o.max_per_episode || index >= o.samples) return;
-        if (summary.action_counts[agents::format_action(dec.action)] >= per_action_cap) return;
+        if (taken >= o.max_per_episode || index >= end) return;
+        const agents::Decision dec = teacher ? teacher->decide({snap, scenario, nullptr}) : driven;
+        if (taken_per_action[agents::format_action(dec.action)] >= per_action_cap) return;
         DatasetFrame frame = render(snap, scenario);
         std::vector<VisiblePerson> visible;
         if (frame.person_pixels) {
@@ -135,31 +224,43 @@ ExportSummary export_dataset(const scenarios::Suite& suite, const ExportOptions&
         }
         const SceneFacts facts = scene_facts(snap, scenario, visible, o.annotator);
         const Dialog dialog = annotate(facts, dec.action, mix64(wording_base + index), o.annotator);
+        std::string observation;
+        if (!o.observation.empty()) {
+          if (!route) route.emplace(agents::robot_route_field(scenario, snap.robot.radius));
+          observation = agents::observation_text(o.observation, *route, snap.robot);
+        }
         const std::string id = sample_id(index);
         const std::string image = "images/" + id + ".png";
         model::train::write_png((fs::path(o.out_dir) / image).string(), frame.rgb);
 
-        Json entry = {{"id", id}, {"image", image}, {"conversations", conversations(dialog)}};
+        Json entry = {{"id", id}, {"image", image}, {"conversations", conversations(dialog, observation)}};
+        if (!observation.empty()) entry["observation"] = observation;
         if (is_test) {
           test.push_back(entry);
           for (int q = 0; q < 5; ++q) {
             Json line = {{"question_id", id + "_q" + std::to_string(q + 1)},
                          {"image", image},
-                         {"text", dialog.turns[q].question}};
+                         {"text", (observation.empty() ? "" : observation + "\n") + dialog.turns[q].question}};
             eval_lines += line.dump() + "\n";
           }
           ++summary.test;
         } else {
           sft.push_back(entry);
           Json turns = Json::array();
-          for (const DpoTurn& t : dpo_turns(dialog, o.dpo_scope, mix64(dpo_base + index)))
+          for (DpoTurn& t : dpo_turns(dialog, o.dpo_scope, mix64(dpo_base + index))) {
+            // Each pair is asked on its own with the image, so it carries the observation too.
+            const std::string tag = "<image>\n";
+            if (t.human.rfind(tag, 0) == 0) t.human = t.human.substr(tag.size());
+            t.human = question_prefix(observation) + t.human;
             turns.push_back({{"human", t.human}, {"chosen", t.chosen}, {"rejected", t.rejected}});
+          }
           summary.dpo_pairs += static_cast<long>(turns.size());
           if (!turns.empty()) dpo.push_back({{"id", id}, {"image", image}, {"turns", turns}});
           ++summary.train;
         }
         const std::string action = agents::format_action(dec.action);
         summary.action_counts[action] += 1;
+        taken_per_action[action] += 1;
         Json visible_ids = Json::array();
         for (const auto& p : facts.people) visible_ids.push_back(p.id);
         Json meta = {{"id", id},
@@ -172,24 +273,28 @@ ExportSummary export_dataset(const scenarios::Suite& suite, const ExportOptions&
                      {"t", snap.t},
                      {"robot", {snap.robot.pose.x, snap.robot.pose.y, snap.robot.pose.theta}},
                      {"teacher", summary.teacher},
+                     {"driver", summary.driver},
+                     {"driver_action", agents::format_action(driven.action)},
                      {"action", action},
                      {"maneuver", agents::to_string(dec.action.maneuver)},
                      {"speed", agents::to_string(dec.action.speed)},
                      {"visible", visible_ids},
+                     {"facts", frame_facts(facts)},
+                     {"observation", observation},
                      {"visibility", frame.person_pixels ? "id-image" : "geometry"}};
         sample_lines += meta.dump() + "\n";
         ++index;
         ++taken;
-        if (progress) progress(index);
+        if (progress) progress(index - (end - o.samples));
       };
       Episode episode(scenario, run);
-      while (!episode.done() && taken < o.max_per_episode && index < o.samples) episode.step();
+      while (!episode.done() && taken < o.max_per_episode && index < end) episode.step();
       ++summary.episodes;
     }
     if (index == before_round && round > 0) break;  // the suite yields no frames at all
   }
-  if (index < o.samples)
-    throw std::invalid_argument("the suite gave only " + std::to_string(index) + " of " +
+  if (index < end)
+    throw std::invalid_argument("the suite gave only " + std::to_string(index - (end - o.samples)) + " of " +
                                 std::to_string(o.samples) + " frames");
 
   summary.visibility_source = used_ids && used_geometry ? "mixed" : (used_ids ? "id-image" : "geometry");
@@ -215,13 +320,17 @@ ExportSummary export_dataset(const scenarios::Suite& suite, const ExportOptions&
                    {"dpo_pairs", summary.dpo_pairs},
                    {"dpo_scope", o.dpo_scope == DpoScope::kAll ? "all" : "action"},
                    {"teacher", summary.teacher},
+                   {"driver", summary.driver},
                    {"visibility", summary.visibility_source},
                    {"stride", o.stride},
                    {"max_per_episode", o.max_per_episode},
                    {"max_action_share", o.max_action_share},
+                   {"observation", o.observation},
+                   {"fact_names", fact_names()},
                    {"questions", questions},
                    {"action_counts", counts},
                    {"socnav_version", socnav_version()}};
+  if (o.append) manifest = appended_manifest(earlier, manifest);
   write_file_atomic((dir / "dataset.json").string(), manifest.dump(2) + "\n");
   return summary;
 }

@@ -9,7 +9,8 @@
 //   DIR/dpo.json                train split, DPO turns {human, chosen, rejected}
 //   DIR/eval.jsonl              test split, one question per line {question_id, image, text}
 //   DIR/test.json               test split, the reference conversations (what eval-model scores)
-//   DIR/samples.jsonl           every sample: split, scenario, episode seed, time, action, ...
+//   DIR/samples.jsonl           every sample: split, scenario, episode seed, time, action, facts
+//                               (facts.h), observation sentence ...
 //   DIR/dataset.json            manifest: suite, seed, counts, teacher, visibility source
 //
 // Same suite, options and seed => the same bytes in every file.
@@ -22,6 +23,7 @@
 
 #include "scenarios/suite.h"
 #include "sim/core/image.h"
+#include "sim/episode.h"
 #include "sim/dataset/annotator.h"
 #include "sim/dataset/dpo.h"
 #include "sim/dataset/visibility.h"
@@ -50,6 +52,18 @@ struct ExportOptions {
                                   // actions are very unbalanced: mostly "continue forward")
   std::string teacher;        // policy that labels the action; "" = oracle when registered,
                               // else goal-straight
+  // DAgger: the policy that drives the episodes while the teacher labels every state it visits
+  // ("" = the teacher drives: the paper's static data). A model-backed driver reads its
+  // checkpoint from driver_model ("" = the embedded default) and its frames from driver_frames.
+  std::string driver;
+  std::string driver_model;
+  FrameRenderer driver_frames;
+  // Add `samples` train frames to the earlier export in out_dir (its test split stays as it
+  // was): DAgger aggregates every round's frames this way. Same teacher and observation only.
+  bool append = false;
+  // Observation sentences written before the first question of every sample (agents/planning/
+  // route_words.h kinds: "route", "speed"); empty: the image alone (the paper's prompt).
+  std::vector<std::string> observation;
   DpoScope dpo_scope = DpoScope::kAction;
   AnnotatorOptions annotator;
   VisibilityOptions visibility;
@@ -60,6 +74,7 @@ struct ExportSummary {
   long episodes = 0;
   long dpo_pairs = 0;
   std::string teacher;
+  std::string driver;                        // who drove the episodes (the teacher, or DAgger's)
   std::string visibility_source;             // "id-image" or "geometry"
   std::map<std::string, long> action_counts;  // canonical action sentence -> frames (all splits)
 };

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <regex>
 #include <fstream>
 #include <sstream>
 
@@ -12,6 +13,7 @@
 #include "model/train/png_image.h"
 #include "scenarios/suite.h"
 #include "sim/dataset/exporter.h"
+#include "sim/dataset/facts.h"
 
 namespace socnav::sim::dataset {
 namespace {
@@ -198,6 +200,123 @@ TEST(Exporter, ActionShareCapBalancesTheTeachersActions) {
 
   o.max_action_share = 0.0;
   EXPECT_THROW(export_dataset(frontal_suite(1), o, blocks), std::invalid_argument);
+  fs::remove_all(dir);
+}
+
+std::vector<nlohmann::json> jsonl(const fs::path& p) {
+  std::vector<nlohmann::json> out;
+  std::istringstream in(slurp(p));
+  std::string line;
+  while (std::getline(in, line)) out.push_back(nlohmann::json::parse(line));
+  return out;
+}
+
+TEST(Exporter, ObservationSentencesOpenEveryPromptAndFactsAreWritten) {
+  const std::string dir = ::testing::TempDir() + "/socnav_dataset_observation";
+  fs::remove_all(dir);
+  ExportOptions o = options(dir);
+  o.observation = {"speed", "route"};  // written in the canonical order whatever the order given
+  ExportSummary s = export_dataset(frontal_suite(3), o, blocks);
+  const std::regex sentence(
+      "The goal is (\\d+ m|less than 1 m) away along the route, which leads "
+      "(straight ahead|straight behind|\\d+0 degrees to the (left|right))\\. "
+      "The robot is (standing still|moving at \\d\\.\\d m/s|backing up at \\d\\.\\d m/s)\\.");
+  for (const char* file : {"sft.json", "test.json"})
+    for (const auto& e : nlohmann::json::parse(slurp(fs::path(dir) / file))) {
+      const std::string obs = e["observation"].get<std::string>();
+      EXPECT_TRUE(std::regex_match(obs, sentence)) << obs;
+      EXPECT_EQ(e["conversations"][0]["value"], "<image>\n" + obs + "\nWhat do you perceive from the image?");
+      EXPECT_EQ(e["conversations"][6]["value"], "What should the robot do?");  // later turns: plain
+    }
+  for (const auto& e : nlohmann::json::parse(slurp(fs::path(dir) / "dpo.json"))) {
+    const std::string human = e["turns"][0]["human"].get<std::string>();
+    EXPECT_EQ(human.rfind("<image>\nThe goal is ", 0), 0u) << human;
+    EXPECT_NE(human.find(".\nWhat should the robot do?"), std::string::npos) << human;
+    EXPECT_NE(human.find("The robot is "), std::string::npos) << human;
+  }
+  for (const auto& q : jsonl(fs::path(dir) / "eval.jsonl"))
+    EXPECT_EQ(q["text"].get<std::string>().rfind("The goal is ", 0), 0u);
+  auto manifest = nlohmann::json::parse(slurp(fs::path(dir) / "dataset.json"));
+  EXPECT_EQ(manifest["observation"], nlohmann::json({"speed", "route"}));
+  const auto names = manifest["fact_names"];
+  ASSERT_EQ(names.size(), fact_names().size());
+  long with_people = 0;
+  for (const auto& row : jsonl(fs::path(dir) / "samples.jsonl")) {
+    ASSERT_EQ(row["facts"].size(), names.size());
+    for (const auto& v : row["facts"]) EXPECT_TRUE(v == 0 || v == 1);
+    for (size_t k = 0; k < 9; ++k) with_people += row["facts"][k].get<int>();  // person_<side>_<band>
+  }
+  EXPECT_GT(with_people, 0) << "frontal_approach shows its person in some frames";
+  EXPECT_EQ(s.train + s.test, 12);
+
+  o.observation = {"smell"};
+  EXPECT_THROW(export_dataset(frontal_suite(1), o, blocks), std::invalid_argument);
+  fs::remove_all(dir);
+}
+
+TEST(Exporter, DaggerDriverVisitsTheStatesAndTheTeacherLabelsThem) {
+  // `stop` drives (it never moves), goal-straight labels: every frame is a state the driver
+  // reached, and its label is what the teacher says there, not what the driver did.
+  const std::string dir = ::testing::TempDir() + "/socnav_dataset_dagger";
+  fs::remove_all(dir);
+  ExportOptions o = options(dir);
+  o.driver = "stop";
+  ExportSummary s = export_dataset(frontal_suite(3), o, blocks);
+  EXPECT_EQ(s.driver, "stop");
+  EXPECT_EQ(s.teacher, "goal-straight");
+  const auto rows = jsonl(fs::path(dir) / "samples.jsonl");
+  ASSERT_EQ(rows.size(), 12u);
+  for (const auto& row : rows) {
+    EXPECT_EQ(row["driver"], "stop");
+    EXPECT_EQ(agents::parse_action(row["driver_action"].get<std::string>()).action.maneuver,
+              agents::Maneuver::kStop);
+    EXPECT_NE(row["action"], row["driver_action"]);
+    // The robot stood still at its start: the driver, not the teacher, chose the states.
+    EXPECT_NEAR(row["robot"][0].get<double>(), rows[0]["robot"][0].get<double>(), 0.05);
+  }
+  EXPECT_EQ(nlohmann::json::parse(slurp(fs::path(dir) / "dataset.json"))["driver"], "stop");
+  fs::remove_all(dir);
+}
+
+TEST(Exporter, AppendAddsTrainFramesAndKeepsTheTestSplit) {
+  const std::string dir = ::testing::TempDir() + "/socnav_dataset_append";
+  fs::remove_all(dir);
+  ExportOptions o = options(dir);
+  ExportSummary base = export_dataset(frontal_suite(3), o, blocks);
+  const std::string test_before = slurp(fs::path(dir) / "test.json");
+  ExportOptions more = options(dir);
+  more.append = true;
+  more.driver = "stop";
+  more.samples = 6;
+  more.seed = 9;
+  ExportSummary s = export_dataset(frontal_suite(3), more, blocks);
+  EXPECT_EQ(s.train, base.train + 6);
+  EXPECT_EQ(s.test, base.test);
+  EXPECT_EQ(slurp(fs::path(dir) / "test.json"), test_before);
+  const auto rows = jsonl(fs::path(dir) / "samples.jsonl");
+  ASSERT_EQ(rows.size(), 18u);
+  EXPECT_EQ(rows[12]["id"], "000012");
+  EXPECT_EQ(rows[17]["driver"], "stop");
+  EXPECT_TRUE(fs::exists(fs::path(dir) / "images/000017.png"));
+  EXPECT_TRUE(fs::exists(fs::path(dir) / "images/000000.png"));  // earlier frames kept
+  auto sft = nlohmann::json::parse(slurp(fs::path(dir) / "sft.json"));
+  EXPECT_EQ(sft.size(), static_cast<size_t>(s.train));
+  auto manifest = nlohmann::json::parse(slurp(fs::path(dir) / "dataset.json"));
+  EXPECT_EQ(manifest["samples"], 18);
+  EXPECT_EQ(manifest["seed"], 4);  // the first export's
+  ASSERT_EQ(manifest["appended"].size(), 1u);
+  EXPECT_EQ(manifest["appended"][0]["driver"], "stop");
+  long counted = 0;
+  for (const auto& [action, n] : manifest["action_counts"].items()) counted += n.get<long>();
+  EXPECT_EQ(counted, 18);
+  // Other prompts or another teacher would mix data; no earlier export: nothing to append to.
+  more.observation = {"route"};
+  EXPECT_THROW(export_dataset(frontal_suite(1), more, blocks), std::invalid_argument);
+  more.observation = {};
+  more.teacher = "oracle";
+  EXPECT_THROW(export_dataset(frontal_suite(1), more, blocks), std::invalid_argument);
+  more.out_dir = dir + "_none";
+  EXPECT_THROW(export_dataset(frontal_suite(1), more, blocks), std::invalid_argument);
   fs::remove_all(dir);
 }
 

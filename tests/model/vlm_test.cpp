@@ -129,6 +129,31 @@ TEST(Vlm, ForwardSplicesImageTokensAtThePlaceholder) {
   EXPECT_NEAR(-(seq[0] + seq[1]).item<double>(), nll, 1e-4);
 }
 
+TEST(Vlm, LabelWeightsFollowTheirTokensThroughTheSplice) {
+  Vlm vlm(vlm_preset("tiny"), 1);
+  at::NoGradGuard g;
+  VlmBatch batch = tiny_batch(vlm);
+  VlmOutput plain = vlm.forward(batch);
+  // Weight 1 everywhere: the plain mean.
+  batch.label_weights = at::ones(batch.labels.sizes(), at::kFloat);
+  EXPECT_NEAR(vlm.forward(batch).loss.item<double>(), plain.loss.item<double>(), 1e-6);
+  // Weight 3 on one labelled text token (row 0, input position 3 = the token after the image):
+  // that token's NLL counts three times; the weight travelled with it past the image tokens.
+  batch.label_weights[0][3] = 3.0f;
+  const int64_t n = vlm.config().image_tokens();
+  at::Tensor logp = at::log_softmax(plain.logits, -1);
+  double sum = 0, weights = 0;
+  for (int64_t r = 0; r < 2; ++r)
+    for (int64_t i = 0; i + 1 < plain.labels.size(1); ++i) {
+      const int64_t y = plain.labels[r][i + 1].item<int64_t>();
+      if (y == -100) continue;
+      const double w = (r == 0 && i + 1 == 3 - 1 + n) ? 3.0 : 1.0;
+      sum -= w * logp[r][i][y].item<double>();
+      weights += w;
+    }
+  EXPECT_NEAR(vlm.forward(batch).loss.item<double>(), sum / weights, 1e-5);
+}
+
 TEST(Vlm, TrainingTouchesOnlyTheChosenGroup) {
   Vlm vlm(vlm_preset("tiny"), 2);
   vlm.add_lora(lora(4, 8));

@@ -178,6 +178,99 @@ TEST(SmokeTraining, ResumedRunEqualsUninterrupted) {
   for (const auto& d : {a, b}) fs::remove_all(d);
 }
 
+// The same tiny dataset with the route and speed sentences in its prompts.
+const fs::path& observation_dataset_dir() {
+  static const fs::path dir = [] {
+    fs::path d = fs::path(::testing::TempDir()) / "socnav_smoke_data_observation";
+    fs::remove_all(d);
+    scenarios::Suite suite;
+    suite.name = "smoke";
+    for (int s = 0; s < 3; ++s) {
+      scenarios::EpisodeSpec e;
+      e.scenario_file = kFrontal;
+      e.scenario_name = "frontal_approach";
+      e.seed = static_cast<std::uint64_t>(s);
+      suite.episodes.push_back(e);
+    }
+    sim::dataset::ExportOptions o;
+    o.out_dir = d.string();
+    o.samples = 16;
+    o.split = 0.75;
+    o.stride = 2;
+    o.max_per_episode = 4;
+    o.teacher = "goal-straight";
+    o.observation = {"route", "speed"};
+    sim::dataset::export_dataset(suite, o, blocks);
+    return d;
+  }();
+  return dir;
+}
+
+TEST(SmokeTraining, FactsObjectiveActionWeightAndObservationReachTheCheckpoint) {
+  const fs::path out = fs::path(::testing::TempDir()) / "socnav_smoke_facts";
+  fs::remove_all(out);
+  TrainConfig c = smoke_config(out.string());
+  c.data = observation_dataset_dir().string();
+  c.model.observation = {"route", "speed"};
+  c.foundation.objective = "facts";
+  c.foundation.mirror = true;
+  c.foundation.vision.max_steps = 0;  // two whole epochs: the second one mirrored
+  c.foundation.vision.epochs = 2;
+  c.sft.variant = "projector+lora+vision";
+  c.sft.action_weight = 5;
+  c.sft.lora.r = 4;
+  train_tokenizer(c, quiet());
+  StageResult f = train_foundation(c, quiet());
+  EXPECT_GT(f.steps, 3);
+  const std::string csv = slurp(out / "foundation" / "vision" / "loss.csv");
+  EXPECT_EQ(csv.substr(0, csv.find('\n')), "step,epoch,loss,lr,elapsed_s,fact_accuracy,action_accuracy");
+  StageResult s = train_sft(c, quiet());
+  EXPECT_EQ(s.steps, 3);
+  EXPECT_TRUE(std::isfinite(s.final_loss));
+  auto config = nlohmann::json::parse(slurp(out / "sft-projector+lora+vision" / "config.json"));
+  EXPECT_EQ(config["socnav_prompt_observation"], nlohmann::json({"route", "speed"}));
+  auto model = EsocialnavModel::load((out / "sft-projector+lora+vision").string(), {1});
+  EXPECT_EQ(model->prompt_observation(), (std::vector<std::string>{"route", "speed"}));
+  // A model trained on the image alone keeps the old prompt (no key in its config).
+  TrainConfig plain = smoke_config((out / "plain").string());
+  train_tokenizer(plain, quiet());
+  train_foundation(plain, quiet());
+  train_sft(plain, quiet());
+  EXPECT_FALSE(nlohmann::json::parse(slurp(out / "plain" / "sft-projector" / "config.json"))
+                   .contains("socnav_prompt_observation"));
+  EXPECT_TRUE(EsocialnavModel::load((out / "plain" / "sft-projector").string(), {1})->prompt_observation().empty());
+
+  // eval-model asks the observation model with the test samples' sentences (exit 0), and
+  // refuses test data without them (exit 2).
+  const std::string eval = std::string(SOCNAV_BINARY_DIR) + "/socnav eval-model --model " +
+                           (out / "sft-projector+lora+vision").string() + " --questions action --max-new-tokens 4 " +
+                           "--threads 1 --out " + (out / "eval").string() + " --data ";
+  EXPECT_EQ(std::system((eval + observation_dataset_dir().string() + " > /dev/null 2>&1").c_str()), 0);
+  EXPECT_EQ(WEXITSTATUS(std::system((eval + dataset_dir().string() + " > /dev/null 2>&1").c_str())), 2);
+  fs::remove_all(out);
+}
+
+TEST(SmokeTraining, ObservationTheDatasetLacksIsAnErrorAtTheKey) {
+  const fs::path out = fs::path(::testing::TempDir()) / "socnav_smoke_no_observation";
+  fs::remove_all(out);
+  TrainConfig c = parse_train_config("format: socnav/train@1\ndata: " + dataset_dir().string() + "\nout: " +
+                                         out.string() + "\nmodel:\n  observation: [route]\n",
+                                     "t.yaml");
+  try {
+    train_tokenizer(c, quiet());
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("t.yaml:5:16"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("model.observation"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("'route'"), std::string::npos) << e.what();
+  }
+  // The other way round: prompts with sentences, a config without them.
+  c = smoke_config(out.string());
+  c.data = observation_dataset_dir().string();
+  EXPECT_THROW(train_tokenizer(c, quiet()), InputError);
+  fs::remove_all(out);
+}
+
 TEST(TrainConfigFile, BadConfigsNameTheKey) {
   auto expect_error = [](const std::string& yaml, const std::string& what) {
     try {
@@ -197,6 +290,10 @@ TEST(TrainConfigFile, BadConfigsNameTheKey) {
   expect_error(head + "foundation: {vision: {epoch: 3}}\n", "foundation.vision.epoch");
   expect_error(head + "lerning_rate: 1\n", "unknown key");
   expect_error(head + "seed: -1\n", "seed");
+  expect_error(head + "model: {observation: [route, smell]}\n", "model.observation[1]");
+  expect_error(head + "model: {observation: [route, route]}\n", "listed twice");
+  expect_error(head + "foundation: {objective: clip}\n", "foundation.objective");
+  expect_error(head + "sft: {action_weight: 0}\n", "sft.action_weight");
   expect_error("format: socnav/train@1\ndata: [d\n", "t.yaml:");
   TrainConfig paper = load_train_config(std::string(SOCNAV_SOURCE_DIR) + "/model/train/configs/paper.yaml");
   EXPECT_EQ(paper.sft.optim.epochs, 20);

@@ -1,0 +1,82 @@
+#include "agents/planning/route_words.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+
+namespace socnav::agents {
+namespace {
+
+constexpr double kLookahead = 2.0;  // m along the route: where "the route leads"
+
+std::string join(const std::vector<std::string>& items) {
+  std::string out;
+  for (const auto& i : items) out += (out.empty() ? "" : ", ") + i;
+  return out;
+}
+
+}  // namespace
+
+const std::vector<std::string>& observation_kinds() {
+  static const std::vector<std::string> kKinds = {kObservationRoute, kObservationSpeed};
+  return kKinds;
+}
+
+void check_observation_kinds(const std::vector<std::string>& kinds) {
+  const auto& known = observation_kinds();
+  for (size_t i = 0; i < kinds.size(); ++i) {
+    if (std::find(known.begin(), known.end(), kinds[i]) == known.end())
+      throw std::invalid_argument("unknown observation '" + kinds[i] + "' (known: " + join(known) + ")");
+    if (std::find(kinds.begin(), kinds.begin() + static_cast<long>(i), kinds[i]) !=
+        kinds.begin() + static_cast<long>(i))
+      throw std::invalid_argument("observation '" + kinds[i] + "' is listed twice");
+  }
+}
+
+RouteField robot_route_field(const scenarios::Scenario& s, double robot_radius) {
+  return RouteField(s.map, s.robot.goal, robot_radius + 0.05,
+                    std::vector<sim::Vec2>{s.robot.start.position()});
+}
+
+std::string route_sentence(const RouteField& route, const sim::Pose2& pose) {
+  const sim::Vec2 p = pose.position();
+  double length = route.cost_to_go(p);
+  if (!std::isfinite(length)) length = (route.goal() - p).norm();
+  const sim::Vec2 to = route.lookahead(p, kLookahead) - p;
+  const double bearing =
+      to.norm() < 1e-6 ? 0.0 : sim::wrap_angle(std::atan2(to.y(), to.x()) - pose.theta);
+  const long degrees = std::lround(std::abs(bearing) * 180.0 / M_PI / 10.0) * 10;
+  const long metres = std::lround(length);
+  std::string where = metres < 1 ? "The goal is less than 1 m away"
+                                 : "The goal is " + std::to_string(metres) + " m away";
+  std::string leads;
+  if (degrees == 0) leads = "straight ahead";
+  else if (degrees >= 180) leads = "straight behind";
+  else leads = std::to_string(degrees) + " degrees to the " + (bearing > 0 ? "left" : "right");
+  return where + " along the route, which leads " + leads + ".";
+}
+
+std::string speed_sentence(double v) {
+  char buf[64];
+  const double shown = std::round(std::abs(v) * 10.0) / 10.0;
+  if (shown < 0.05) return "The robot is standing still.";
+  std::snprintf(buf, sizeof(buf), "The robot is %s at %.1f m/s.", v < 0 ? "backing up" : "moving",
+                shown);
+  return buf;
+}
+
+std::string observation_text(const std::vector<std::string>& kinds, const RouteField& route,
+                             const sim::RobotState& robot) {
+  check_observation_kinds(kinds);
+  std::string out;
+  auto add = [&](const std::string& sentence) { out += (out.empty() ? "" : " ") + sentence; };
+  for (const auto& kind : observation_kinds()) {
+    if (std::find(kinds.begin(), kinds.end(), kind) == kinds.end()) continue;
+    if (kind == kObservationRoute) add(route_sentence(route, robot.pose));
+    if (kind == kObservationSpeed) add(speed_sentence(robot.v));
+  }
+  return out;
+}
+
+}  // namespace socnav::agents

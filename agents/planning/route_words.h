@@ -1,0 +1,38 @@
+#pragma once
+// The robot's own state in words: the sentences E-SocialNav reads beside its frame when a model
+// was trained with them (docs/dataset.md, "Observation"). The teacher's turns and veers are
+// relative to the route to the goal, which one camera frame does not show, so the dataset and
+// the esocialnav policy both write the same sentences from the same route field:
+//
+//   route: "The goal is 12 m away along the route, which leads 30 degrees to the left."
+//   speed: "The robot is moving at 0.6 m/s."
+//
+// Angles are rounded to 10 degrees and distances to metres, so the words stay a small
+// vocabulary. Deterministic: same route and state, same text.
+#include <string>
+#include <vector>
+
+#include "agents/planning/route.h"
+#include "scenarios/scenario.h"
+#include "sim/core/types.h"
+
+namespace socnav::agents {
+
+inline constexpr const char* kObservationRoute = "route";
+inline constexpr const char* kObservationSpeed = "speed";
+
+// Every known observation kind, in the order their sentences are written.
+const std::vector<std::string>& observation_kinds();
+// Throws std::invalid_argument naming the known kinds for an unknown or repeated kind.
+void check_observation_kinds(const std::vector<std::string>& kinds);
+
+// The route field the sentences are measured on (the oracle's: clearance = radius + 5 cm).
+RouteField robot_route_field(const scenarios::Scenario& scenario, double robot_radius);
+
+std::string route_sentence(const RouteField& route, const sim::Pose2& pose);
+std::string speed_sentence(double v);
+// The sentences of `kinds`, in the order of observation_kinds(), joined by spaces.
+std::string observation_text(const std::vector<std::string>& kinds, const RouteField& route,
+                             const sim::RobotState& robot);
+
+}  // namespace socnav::agents

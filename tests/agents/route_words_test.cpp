@@ -1,0 +1,82 @@
+// The observation sentences (agents/planning/route_words.h): the route's length and direction
+// relative to the robot's heading, and its speed, in the words the dataset and the esocialnav
+// policy both write.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "agents/planning/route_words.h"
+
+namespace socnav::agents {
+namespace {
+
+// An L-shaped corridor, 2 m wide: 20 m east along y = 0, then north along x = 20 to y = 10.
+sim::StaticMap l_corridor() {
+  sim::StaticMap m;
+  auto wall = [&](double x0, double y0, double x1, double y1) {
+    sim::Wall w;
+    w.segment = {{x0, y0}, {x1, y1}};
+    m.walls.push_back(w);
+  };
+  wall(-1, -1, 21, -1);
+  wall(21, -1, 21, 11);
+  wall(-1, 1, 19, 1);
+  wall(19, 1, 19, 11);
+  wall(-1, -1, -1, 1);
+  wall(19, 11, 21, 11);
+  return m;
+}
+
+RouteField l_route(const sim::StaticMap& map) { return RouteField(map, {20, 10}, 0.35, {{0, 0}}); }
+
+std::string metres(const RouteField& route, sim::Vec2 p) {
+  return std::to_string(std::lround(route.cost_to_go(p))) + " m away";
+}
+
+TEST(RouteWords, DirectionIsRelativeToTheRobotsHeading) {
+  sim::StaticMap hall;  // open floor: the route to a goal 12 m east is the straight line
+  const RouteField route(hall, {12, 0}, 0.35, {{0, 0}});
+  const std::string start = "The goal is 12 m away along the route, which leads ";
+  EXPECT_EQ(route_sentence(route, {0, 0, 0}), start + "straight ahead.");
+  EXPECT_EQ(route_sentence(route, {0, 0, M_PI / 2}), start + "90 degrees to the right.");
+  EXPECT_EQ(route_sentence(route, {0, 0, -M_PI / 6}), start + "30 degrees to the left.");
+  EXPECT_EQ(route_sentence(route, {0, 0, M_PI}), start + "straight behind.");
+  EXPECT_EQ(route_sentence(route, {11.8, 0, 0}),
+            "The goal is less than 1 m away along the route, which leads straight ahead.");
+}
+
+TEST(RouteWords, LengthAndDirectionFollowTheRouteNotTheStraightLine) {
+  const sim::StaticMap map = l_corridor();
+  const RouteField route = l_route(map);
+  // The route is the corridor's length (about 30 m), not the 22 m straight line.
+  EXPECT_GT(route.cost_to_go({0, 0}), 28.0);
+  EXPECT_LT(route.cost_to_go({0, 0}), 30.5);
+  EXPECT_EQ(route_sentence(route, {0, 0, 0}).rfind("The goal is " + metres(route, {0, 0}), 0), 0u);
+  // At the corner facing east, the route turns left (north), though the goal's straight line
+  // would say about the same.
+  const std::string corner = route_sentence(route, {20, 0, 0});
+  EXPECT_NE(corner.find("degrees to the left"), std::string::npos) << corner;
+  const std::string wrong_way = route_sentence(route, {20, 0, M_PI});
+  EXPECT_NE(wrong_way.find("degrees to the right"), std::string::npos) << wrong_way;
+}
+
+TEST(RouteWords, SpeedAndKinds) {
+  EXPECT_EQ(speed_sentence(0.63), "The robot is moving at 0.6 m/s.");
+  EXPECT_EQ(speed_sentence(0.01), "The robot is standing still.");
+  EXPECT_EQ(speed_sentence(-0.3), "The robot is backing up at 0.3 m/s.");
+  const sim::StaticMap map = l_corridor();
+  const RouteField route = l_route(map);
+  sim::RobotState robot;
+  robot.pose = {0, 0, 0};
+  robot.v = 0.5;
+  EXPECT_EQ(observation_text({"speed", "route"}, route, robot),
+            route_sentence(route, robot.pose) + " The robot is moving at 0.5 m/s.");
+  EXPECT_EQ(observation_text({"speed"}, route, robot), "The robot is moving at 0.5 m/s.");
+  EXPECT_EQ(observation_text({}, route, robot), "");
+  EXPECT_THROW(check_observation_kinds({"route", "smell"}), std::invalid_argument);
+  EXPECT_THROW(check_observation_kinds({"route", "route"}), std::invalid_argument);
+  EXPECT_NO_THROW(check_observation_kinds(observation_kinds()));
+}
+
+}  // namespace
+}  // namespace socnav::agents
