@@ -88,6 +88,7 @@ RouteField::RouteField(const sim::StaticMap& map, sim::Vec2 goal, double clearan
       }
   }
   if (start < 0) return;  // unreachable goal: every cost stays +inf
+  start_ = start;
   using Item = std::pair<double, int>;
   std::priority_queue<Item, std::vector<Item>, std::greater<Item>> open;
   cost_[start] = (centre(start) - goal).norm();
@@ -107,6 +108,69 @@ RouteField::RouteField(const sim::StaticMap& map, sim::Vec2 goal, double clearan
       // Diagonal moves may not cut a blocked corner.
       if (k >= 4 && (!free[y * nx_ + u] || !free[v * nx_ + x])) continue;
       double nc = c + (k < 4 ? h_ : h_ * M_SQRT2);
+      if (nc < cost_[n]) {
+        cost_[n] = nc;
+        open.push({nc, n});
+      }
+    }
+  }
+}
+
+RouteField::RouteField(const RouteField& base, const std::vector<Disc>& discs, sim::Vec2 c,
+                       double window)
+    : RouteField(base) {
+  discs_.insert(discs_.end(), discs.begin(), discs.end());
+  if (nx_ == 0 || discs.empty()) return;
+  auto clamp_x = [&](double x) { return std::clamp(static_cast<int>((x - x0_) / h_), 0, nx_ - 1); };
+  auto clamp_y = [&](double y) { return std::clamp(static_cast<int>((y - y0_) / h_), 0, ny_ - 1); };
+  const int ix0 = clamp_x(c.x() - window), ix1 = clamp_x(c.x() + window);
+  const int iy0 = clamp_y(c.y() - window), iy1 = clamp_y(c.y() + window);
+  const int wx = ix1 - ix0 + 1, wy = iy1 - iy0 + 1;
+  auto inside = [&](int x, int y) { return x >= ix0 && x <= ix1 && y >= iy0 && y <= iy1; };
+  // Free cells of the window: reachable in the base field and outside every disc.
+  std::vector<std::uint8_t> free(static_cast<size_t>(wx) * wy, 0);
+  for (int y = iy0; y <= iy1; ++y)
+    for (int x = ix0; x <= ix1; ++x) {
+      int n = y * nx_ + x;
+      free[(y - iy0) * wx + (x - ix0)] = std::isfinite(base.cost_[n]) ? 1 : 0;
+      cost_[n] = kInf;
+    }
+  for (const auto& d : discs) {
+    for (int y = std::max(iy0, clamp_y(d.centre.y() - d.radius)); y <= std::min(iy1, clamp_y(d.centre.y() + d.radius)); ++y)
+      for (int x = std::max(ix0, clamp_x(d.centre.x() - d.radius)); x <= std::min(ix1, clamp_x(d.centre.x() + d.radius)); ++x)
+        if ((centre(y * nx_ + x) - d.centre).norm() < d.radius) free[(y - iy0) * wx + (x - ix0)] = 0;
+  }
+  auto is_free = [&](int x, int y) {
+    if (x < 0 || y < 0 || x >= nx_ || y >= ny_) return false;
+    if (inside(x, y)) return free[(y - iy0) * wx + (x - ix0)] != 0;
+    return std::isfinite(base.cost_[y * nx_ + x]);
+  };
+  using Item = std::pair<double, int>;
+  std::priority_queue<Item, std::vector<Item>, std::greater<Item>> open;
+  // Seeds: the ring just outside the window (base costs, fixed) and the goal's cell.
+  for (int y = iy0 - 1; y <= iy1 + 1; ++y)
+    for (int x = ix0 - 1; x <= ix1 + 1; ++x) {
+      if (inside(x, y) || x < 0 || y < 0 || x >= nx_ || y >= ny_) continue;
+      int n = y * nx_ + x;
+      if (std::isfinite(cost_[n])) open.push({cost_[n], n});
+    }
+  if (start_ >= 0 && inside(start_ % nx_, start_ / nx_)) {
+    cost_[start_] = base.cost_[start_];
+    open.push({cost_[start_], start_});
+  }
+  const int dx8[8] = {1, -1, 0, 0, 1, 1, -1, -1};
+  const int dy8[8] = {0, 0, 1, -1, 1, -1, 1, -1};
+  while (!open.empty()) {
+    auto [cost, cell] = open.top();
+    open.pop();
+    if (cost > cost_[cell]) continue;
+    int x = cell % nx_, y = cell / nx_;
+    for (int k = 0; k < 8; ++k) {
+      int u = x + dx8[k], v = y + dy8[k];
+      if (!inside(u, v) || !is_free(u, v)) continue;
+      if (k >= 4 && (!is_free(u, y) || !is_free(x, v))) continue;
+      int n = v * nx_ + u;
+      double nc = cost + (k < 4 ? h_ : h_ * M_SQRT2);
       if (nc < cost_[n]) {
         cost_[n] = nc;
         open.push({nc, n});
@@ -228,6 +292,10 @@ bool RouteField::segment_free(sim::Vec2 a, sim::Vec2 b, double radius) const {
     if (segment_distance(path, s) < radius) return false;
   for (const auto& poly : obstacles_)
     if (sim::point_in_polygon(a, poly) || sim::point_in_polygon(b, poly)) return false;
+  for (const auto& d : discs_) {
+    if ((a - d.centre).norm() < d.radius) continue;  // leaving a disc is allowed
+    if (sim::distance_to_segment(d.centre, path) < d.radius) return false;
+  }
   return true;
 }
 

@@ -18,6 +18,20 @@ class RouteField {
   RouteField(const sim::StaticMap& map, sim::Vec2 goal, double clearance,
              const std::vector<sim::Vec2>& include = {});
 
+  // A round obstacle in configuration space (already inflated by the robot's radius).
+  struct Disc {
+    sim::Vec2 centre;
+    double radius;
+  };
+  // A people-aware copy of `base` (the oracle builds one per decision): inside the square of
+  // half-size `window` m around `centre` the cost-to-go is re-solved with `discs` blocked as
+  // well (seeded from the base costs just outside the square, and from the goal); outside it the
+  // base costs are kept. Its segment_free() -- and so lookahead() and direction() -- also treats
+  // the discs as obstacles (except a disc that contains the segment's start, so the route can
+  // lead out of one); wall_distance() and disc_free() stay walls only. `base` is unchanged.
+  RouteField(const RouteField& base, const std::vector<Disc>& discs, sim::Vec2 centre,
+             double window);
+
   // Route length (m) from p to the goal; +inf when the goal cannot be reached from p.
   double cost_to_go(sim::Vec2 p) const;
   // The point `distance` m further along the route from p (the goal when it is closer).
@@ -49,6 +63,8 @@ class RouteField {
   double x0_ = 0, y0_ = 0;  // m, lower-left corner of cell (0, 0)
   int nx_ = 0, ny_ = 0;
   std::vector<double> cost_;  // (ny x nx) m to the goal, +inf blocked or unreachable
+  int start_ = -1;            // the cell Dijkstra starts from (the goal's), -1 none
+  std::vector<Disc> discs_;   // extra obstacles of a people-aware copy (empty otherwise)
 };
 
 }  // namespace socnav::agents

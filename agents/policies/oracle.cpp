@@ -36,6 +36,21 @@ const std::vector<Candidate>& candidates() {
   return kCandidates;
 }
 
+// People-aware route (docs/planning.md, "Oracle"): people slower than this count as obstacles.
+constexpr double kStandingSpeed = 0.3;  // m/s
+constexpr double kBlockerReach = 6.0;   // m, only blockers this near the robot
+constexpr double kBlockerMargin = 0.15; // m, surface gap the people-aware route keeps
+constexpr double kPlannerMargin = 0.25; // m, the OMPL planner's personal_margin
+constexpr double kWindow = 6.0;         // m, half-size of the re-solved square
+constexpr double kDetourLook = 1.5;     // m, look-ahead of a detour round a blocker
+
+// Pursuit speed at heading error `err`: like the planner's paths, which turn on the spot
+// before leaving at a sharp angle (kTurnOnSpot), the rollout does not drive while badly aimed.
+constexpr double kTurnOnSpot = 0.6;  // rad
+double drive_speed(double speed, double err) {
+  return std::abs(err) > kTurnOnSpot ? 0.0 : speed * std::cos(err);
+}
+
 struct Person {
   sim::Vec2 position, velocity;
   double radius;
@@ -65,8 +80,13 @@ struct OracleScorer::Impl {
 
   // Score of one maneuver's rollout (lower is better).
   // `look`: the candidate's route look-ahead (m), for following the route past its sub-goal.
+  // `route`: the static route (as the planner shapes actions with it); `aware`: the per-decision
+  // people-aware route (standing people blocked), on which progress is measured and along which
+  // the rollout goes round a blocker that stands between the robot and its sub-goal.
   double rollout(ManeuverGoal g, const sim::RobotState& robot, const RobotLimits& lim, double look,
-                 const std::vector<Person>& people, const RouteField& route) const {
+                 const std::vector<Person>& people, const RouteField& route,
+                 const RouteField& aware, bool detours,
+                 const std::vector<RouteField::Disc>& blockers) const {
     const OracleConfig& c = config;
     sim::Pose2 pose = robot.pose;
     double v = robot.v, w = robot.w;
@@ -83,11 +103,18 @@ struct OracleScorer::Impl {
                              (g.subgoal - route.lookahead(robot.pose.position(), look)).norm() < 1e-6;
     const int replan = std::max(1, static_cast<int>(std::lround(c.replan / c.dt)));
     int since_aim = 0;
+    bool detour = false;
+    sim::Vec2 detour_aim = g.subgoal;
+    // The planner goes round a blocker only to a sub-goal it may reach: one outside every
+    // standing person's hard disc (its personal margin); else it creeps straight at it.
+    bool subgoal_clear = true;
+    for (const auto& b : blockers)
+      if ((g.subgoal - b.centre).norm() < b.radius) subgoal_clear = false;
     for (int k = 1; k <= steps; ++k) {
       double v_des = 0, w_des = 0;
       sim::Vec2 pos = pose.position();
       if (along_route && (reached || since_aim > 0) && since_aim++ % replan == 0) {
-        g.subgoal = route.lookahead(pos, look);
+        g.subgoal = aware.lookahead(pos, look);
         reached = (g.subgoal - route.goal()).norm() < 1e-9 && (g.subgoal - pos).norm() <= g.tolerance;
       }
       switch (g.kind) {
@@ -100,12 +127,27 @@ struct OracleScorer::Impl {
           sim::Vec2 to = g.subgoal - pos;
           double dist = to.norm();
           if (dist <= g.tolerance) reached = true;
+          if (detours && !reached && !(along_route && since_aim > 0) && subgoal_clear) {
+            // A standing person between the robot and its sub-goal: the planner plans round
+            // them, so the rollout heads for the people-aware route's point ahead meanwhile
+            // (re-checked every `replan` s).
+            if (k % replan == 1 || replan == 1)
+              detour = !aware.segment_free(pos, g.subgoal, 0.0);
+            if (detour) {
+              detour_aim = (k % replan == 1 || replan == 1) ? aware.lookahead(pos, kDetourLook) : detour_aim;
+              sim::Vec2 d = detour_aim - pos;
+              double err = sim::wrap_angle(std::atan2(d.y(), d.x()) - pose.theta);
+              w_des = std::clamp(2.5 * err, -lim.max_angular_speed, lim.max_angular_speed);
+              v_des = drive_speed(g.speed, err);
+              break;
+            }
+          }
           if (along_route && since_aim > 0) {
             // Following the route: pursue the re-aimed point, braking only at the goal.
             if ((g.subgoal - route.goal()).norm() < 1e-9 && dist <= g.tolerance) break;
             double err = sim::wrap_angle(std::atan2(to.y(), to.x()) - pose.theta);
             w_des = std::clamp(2.5 * err, -lim.max_angular_speed, lim.max_angular_speed);
-            v_des = g.speed * std::max(0.0, std::cos(err));
+            v_des = drive_speed(g.speed, err);
             if ((g.subgoal - route.goal()).norm() < 1e-9)
               v_des = std::min(v_des, std::sqrt(2.0 * a * std::max(0.0, dist - g.tolerance)));
           } else if (reached && !final_goal) {
@@ -117,7 +159,7 @@ struct OracleScorer::Impl {
           } else if (!reached) {
             double err = sim::wrap_angle(std::atan2(to.y(), to.x()) - pose.theta);
             w_des = std::clamp(2.5 * err, -lim.max_angular_speed, lim.max_angular_speed);
-            v_des = g.speed * std::max(0.0, std::cos(err));
+            v_des = drive_speed(g.speed, err);
             v_des = std::min(v_des, std::sqrt(2.0 * a * (dist - g.tolerance)));
           }
           break;
@@ -146,8 +188,8 @@ struct OracleScorer::Impl {
         break;
       }
     }
-    double before = route.cost_to_go(robot.pose.position());
-    double after = route.cost_to_go(pose.position());
+    double before = aware.cost_to_go(robot.pose.position());
+    double after = aware.cost_to_go(pose.position());
     double progress = std::isfinite(before) && std::isfinite(after)
                           ? before - after
                           : (route.goal() - robot.pose.position()).norm() -
@@ -184,13 +226,52 @@ OracleChoice OracleScorer::choose(const sim::Snapshot& snap, const scenarios::Sc
     people.push_back({p.position, p.velocity, radius, PersonalSpace(p.velocity, p.heading)});
   }
 
+  // The people-aware route: standing (slow) people near the robot, and the o-space of a group
+  // of them, are blocked discs, so "progress" goes round them.
+  std::vector<RouteField::Disc> discs, hard;
+  const sim::Vec2 here = snap.robot.pose.position();
+  struct GroupSum { sim::Vec2 sum{0, 0}; int n = 0; bool standing = true; };
+  std::vector<GroupSum> groups;
+  for (size_t i = 0; i < snap.people.size(); ++i) {
+    const auto& p = snap.people[i];
+    if (!p.active) continue;
+    double radius = i < snap.attributes.size() ? snap.attributes[i].radius : 0.25;
+    int group = p.group;
+    bool standing = p.velocity.norm() < kStandingSpeed;
+    if (group >= 0) {
+      if (static_cast<int>(groups.size()) <= group) groups.resize(group + 1);
+      groups[group].sum += p.position;
+      groups[group].n++;
+      groups[group].standing = groups[group].standing && standing;
+    }
+    if (standing && (p.position - here).norm() < kBlockerReach) {
+      discs.push_back({p.position, snap.robot.radius + radius + kBlockerMargin});
+      hard.push_back({p.position, snap.robot.radius + radius + kPlannerMargin});
+    }
+  }
+  for (size_t gi = 0; gi < groups.size(); ++gi) {
+    const GroupSum& gs = groups[gi];
+    if (gs.n < 2 || !gs.standing) continue;
+    sim::Vec2 centre = gs.sum / gs.n;
+    if ((centre - here).norm() > kBlockerReach) continue;
+    double spread = 0;
+    for (size_t i = 0; i < snap.people.size(); ++i)
+      if (snap.people[i].active && snap.people[i].group == static_cast<int>(gi))
+        spread += (snap.people[i].position - centre).norm() / gs.n;
+    double r = spread - snap.robot.radius;  // the o-space, short of where a member stands
+    if (r > 0.2) discs.push_back({centre, r});
+  }
+  std::unique_ptr<RouteField> aware_owned;
+  if (!discs.empty()) aware_owned = std::make_unique<RouteField>(route, discs, here, kWindow);
+  const RouteField& aware = aware_owned ? *aware_owned : route;
+
   OracleChoice out;
   double best = std::numeric_limits<double>::infinity();
   for (const auto& cand : candidates()) {
     req.action = cand.action;
     ManeuverGoal g = shape_maneuver(req, &route);
     double look = std::clamp(g.speed * req.horizon + 1.0, 1.5, 6.0);  // as shape_maneuver's
-    double score = impl_->rollout(g, snap.robot, lim, look, people, route) + cand.prior;
+    double score = impl_->rollout(g, snap.robot, lim, look, people, route, aware, !discs.empty(), hard) + cand.prior;
     out.scores.push_back({cand.action, score});
     best = std::min(best, score);
   }

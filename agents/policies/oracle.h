@@ -15,13 +15,20 @@
 // preferences (moderate over slow, right over left, forward over sideways). Among candidates
 // within `tie_margin` of the best the earliest in the preference order wins, so near-ties do
 // not flicker. A forward candidate's rollout keeps following the route past its sub-goal.
+// People-aware route: per decision, standing (< 0.3 m/s) people within 6 m, and the o-space of a
+// standing group, are blocked discs in a copy of the route field re-solved in a 12 m square
+// round the robot (RouteField's people-aware constructor); progress is measured on it, forward
+// rollouts follow it, and a rollout whose straight way to a reachable sub-goal crosses a blocker
+// heads along it instead (the planner plans round them); pursuit turns on the spot when aimed
+// more than 0.6 rad off, as the planner's paths do.
 //
-// What it can and cannot do (canonical suite, 25 x 10 seeds: success 0.808, collision 0.032;
-// seeds 101-106: 0.767 / 0.053; docs/planning.md, "Oracle"): it passes, crosses, follows and
-// enters doors; it cannot leave a group it stands in, get past a person standing in a corridor,
-// or out of a ring of curious people (leave_group, pedestrian_obstruction, robot_crowding time
-// out: the route ignores people, so every way round costs progress over the 4 s horizon and
-// stopping wins), and constant-velocity predictions let crowd_navigation's people walk into it.
+// What it can and cannot do (canonical suite, 25 x 10 seeds: success 0.816, collision 0.036,
+// was 0.808 / 0.032; seeds 101-106: 0.780 / 0.053, was 0.767 / 0.053; < 1.1 ms per decision;
+// docs/planning.md, "Oracle"): it passes, crosses, follows and enters doors; it still mostly
+// cannot leave a group it stands in (2/10), get past a person standing in a corridor (1/10:
+// the planner's 0.25 m personal margin and 0.05 m wall margin leave a 5 cm band there) or out
+// of a ring of curious people (0/10), and constant-velocity predictions let crowd_navigation's
+// people walk into it.
 #include <memory>
 
 #include "agents/policies/policy.h"

@@ -7,6 +7,7 @@
 #include <thread>
 
 #include "agents/policies/baselines.h"
+#include "agents/planning/route.h"
 #include "agents/policies/oracle.h"
 #include "scenarios/scenario.h"
 #include "sim/episode.h"
@@ -119,6 +120,35 @@ TEST(Oracle, SucceedsOnCanonicalScenariosOver20Seeds) {
 TEST(Oracle, EntersTheRoomThroughTheDoor) {
   auto s = scenarios::load_scenario(canonical("entering_room"));
   for (std::uint64_t seed = 0; seed < 3; ++seed) {
+    Outcome o = run(s, "oracle", seed);
+    EXPECT_FALSE(o.collided) << "seed " << seed;
+    EXPECT_EQ(o.outcome, sim::Outcome::kSuccess) << "seed " << seed;
+  }
+}
+
+// The oracle's people-aware route: a standing person (a blocked disc) in the corridor makes the
+// way round longer and blocks the straight line; the base field stays as it was.
+TEST(Oracle, PeopleAwareRouteGoesRoundAStandingPerson) {
+  auto s = scenarios::load_scenario(canonical("pedestrian_obstruction"));
+  RouteField base(s.map, s.robot.goal, 0.35, {s.robot.start.position()});
+  const double before = base.cost_to_go({6, 0});
+  RouteField aware(base, {{{8, 0}, 0.65}}, {6, 0}, 6.0);
+  EXPECT_DOUBLE_EQ(base.cost_to_go({6, 0}), before);
+  EXPECT_GT(aware.cost_to_go({6, 0}), before + 0.1);
+  EXPECT_LT(aware.cost_to_go({6, 0}), before + 1.5);  // round, not blocked
+  EXPECT_TRUE(base.segment_free({6, 0}, {10, 0}, 0.3));
+  EXPECT_FALSE(aware.segment_free({6, 0}, {10, 0}, 0.3));
+  EXPECT_DOUBLE_EQ(aware.cost_to_go({14, 0}), base.cost_to_go({14, 0}));  // outside the window
+  sim::Vec2 ahead = aware.lookahead({6, 0}, 2.0);
+  EXPECT_GT(std::abs(ahead.y()), 0.3);  // the route point ahead leaves the centre line
+}
+
+// Leaving the F-formation: with progress on the people-aware route and rollouts that go round
+// the members, the oracle leaves the group on these seeds (0/10 on seeds 0-9 before; still only
+// 2/10, docs/planning.md, "Oracle").
+TEST(Oracle, LeavesTheGroupOnSomeSeeds) {
+  auto s = scenarios::load_scenario(canonical("leave_group"));
+  for (std::uint64_t seed : {5, 6}) {
     Outcome o = run(s, "oracle", seed);
     EXPECT_FALSE(o.collided) << "seed " << seed;
     EXPECT_EQ(o.outcome, sim::Outcome::kSuccess) << "seed " << seed;
