@@ -113,6 +113,28 @@ EncodedText encode_dialog(const Tokenizer& tok, const std::vector<QaTurn>& turns
   return {std::move(p.ids), std::move(p.labels), {}};
 }
 
+bool is_action_question(const std::string& question) {
+  return question.find("What should the robot do?") != std::string::npos;
+}
+
+std::vector<float> action_answer_weights(const Tokenizer& tok, const std::vector<QaTurn>& turns,
+                                         const EncodedText& encoded, int image_token_id, bool task_prompt,
+                                         double weight) {
+  std::vector<float> w(encoded.ids.size(), 1.0f);
+  size_t before = 0;
+  for (size_t q = 0; q < turns.size(); ++q) {
+    const std::vector<QaTurn> prefix(turns.begin(), turns.begin() + static_cast<long>(q) + 1);
+    const size_t upto = q + 1 == turns.size() ? encoded.ids.size()
+                                              : encode_dialog(tok, prefix, image_token_id, task_prompt).ids.size();
+    if (upto > encoded.ids.size()) throw std::logic_error("action_answer_weights: a prefix is longer than the dialog");
+    if (is_action_question(turns[q].question))
+      for (size_t i = before; i < upto; ++i)
+        if (encoded.labels[i] != -100) w[i] = static_cast<float>(weight);
+    before = upto;
+  }
+  return w;
+}
+
 std::vector<int> encode_prompt(const Tokenizer& tok, const std::string& question, int image_token_id,
                                bool task_prompt) {
   const bool image = question.find(kImageTag) != std::string::npos;

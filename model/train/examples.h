@@ -52,6 +52,15 @@ struct EncodedText {
 // prompt to the first question, as its compiled files do.
 EncodedText encode_dialog(const Tokenizer& tok, const std::vector<QaTurn>& turns, int image_token_id,
                           bool task_prompt);
+// True for E-SocialNav's action question ("What should the robot do?"), with or without a prefix.
+bool is_action_question(const std::string& question);
+// Per-token loss weights (same length as `encoded`, the encoding of `turns`): `weight` on the
+// answer tokens of the action question's turn, 1 everywhere else. A turn's tokens are found by
+// encoding the dialog up to it (the template tokenises turn by turn, so every prefix dialog is a
+// prefix of the ids).
+std::vector<float> action_answer_weights(const Tokenizer& tok, const std::vector<QaTurn>& turns,
+                                         const EncodedText& encoded, int image_token_id, bool task_prompt,
+                                         double weight);
 // The inference prompt for one question (ends in "ASSISTANT:"), image placeholder included when
 // the question has "<image>".
 std::vector<int> encode_prompt(const Tokenizer& tok, const std::string& question, int image_token_id,

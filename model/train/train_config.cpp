@@ -177,8 +177,10 @@ TrainConfig parse_train_config(const std::string& yaml, const std::string& name)
     for (const char* part : {"vision", "lm"}) {
       if (!m.has(part)) continue;
       Node p = m.child(part);
-      p.check_keys({"hidden", "layers", "heads", "intermediate"});
+      p.check_keys({"hidden", "layers", "heads", "intermediate", "arch"});
       const bool v = std::string(part) == "vision";
+      if (v) read_string(p, "arch", s.vision_arch, {"siglip", "clip", "dinov2"});
+      else read_string(p, "arch", s.lm_arch, {"phi", "llama", "stablelm"});
       read_int(p, "hidden", v ? s.vision_hidden : s.lm_hidden, 8, 8192);
       read_int(p, "layers", v ? s.vision_layers : s.lm_layers, 1, 128);
       read_int(p, "heads", v ? s.vision_heads : s.lm_heads, 1, 128);
@@ -213,7 +215,7 @@ TrainConfig parse_train_config(const std::string& yaml, const std::string& name)
     s.check_keys({"variant", "epochs", "lr", "warmup", "weight_decay", "batch", "grad_clip",
                   "max_steps", "lora", "single_turn", "action_weight"});
     read_number(s, "action_weight", c.sft.action_weight, 0.01, 1000);
-    read_string(s, "variant", c.sft.variant, {"projector", "projector+lora", "projector+lora+vision"});
+    read_string(s, "variant", c.sft.variant, {"projector", "projector+lora", "projector+lora+vision", "full"});
     read_string(s, "single_turn", c.sft.single_turn, {"none", "action", "all"});
     read_optim_fields(s, c.sft.optim);  // the optimiser keys sit directly in the stage block
     read_lora(s, c.sft.lora);

@@ -35,6 +35,8 @@ struct ModelSizes {
   int patch_size = 16;   // px
   int vision_hidden = 128, vision_layers = 4, vision_heads = 4, vision_intermediate = 512;
   int lm_hidden = 192, lm_layers = 4, lm_heads = 4, lm_intermediate = 768;
+  // Families (the paper's Table 2 grid): vision siglip | clip | dinov2, LM phi | llama | stablelm.
+  std::string vision_arch = "siglip", lm_arch = "phi";
   int max_positions = 768;     // LM context (tokens, image tokens included)
   double partial_rotary_factor = 0.5;
   std::string projector = "mlp2x_gelu";
@@ -66,7 +68,7 @@ struct FoundationSettings {
 };
 
 struct SftSettings {
-  std::string variant = "projector";  // projector | projector+lora | projector+lora+vision
+  std::string variant = "projector";  // projector | projector+lora | projector+lora+vision | full
   OptimConfig optim{20, 5e-5, 0.03, 0.0, 4, 1.0, 0};
   LoraSettings lora;
   // Extra single-question examples besides the five-turn dialogs: none | action | all.

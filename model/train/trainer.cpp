@@ -89,8 +89,7 @@ std::unique_ptr<Tokenizer> load_our_tokenizer(const TrainConfig& c) {
 }
 
 LmConfig lm_config(const ModelSizes& s, const Tokenizer& tok, int hidden, int layers, int heads, int intermediate) {
-  LmConfig lm = lm_preset("tiny-phi");
-  lm.arch = LmArch::kPhi;
+  LmConfig lm = lm_preset("tiny-" + s.lm_arch);  // the family's layer types; sizes below
   lm.vocab_size = static_cast<int>(tok.vocab_size());
   lm.hidden_size = hidden;
   lm.num_layers = layers;
@@ -98,7 +97,7 @@ LmConfig lm_config(const ModelSizes& s, const Tokenizer& tok, int hidden, int la
   lm.head_dim = hidden / heads;
   lm.intermediate_size = intermediate;
   lm.max_position_embeddings = s.max_positions;
-  lm.partial_rotary_factor = s.partial_rotary_factor;
+  if (lm.arch == LmArch::kPhi) lm.partial_rotary_factor = s.partial_rotary_factor;  // others: their own
   lm.bos_token_id = lm.eos_token_id = lm.pad_token_id = tok.eos_id;
   return lm;
 }
@@ -106,8 +105,7 @@ LmConfig lm_config(const ModelSizes& s, const Tokenizer& tok, int hidden, int la
 VlmConfig vlm_config(const TrainConfig& c, const Tokenizer& tok) {
   const ModelSizes& s = c.model;
   VlmConfig v;
-  v.vision = vision_preset("tiny-siglip");
-  v.vision.arch = VisionArch::kSiglip;
+  v.vision = vision_preset("tiny-" + s.vision_arch);  // the family's layer types; sizes below
   v.vision.hidden_size = s.vision_hidden;
   v.vision.num_layers = s.vision_layers;
   v.vision.num_heads = s.vision_heads;
@@ -116,6 +114,12 @@ VlmConfig vlm_config(const TrainConfig& c, const Tokenizer& tok) {
   v.vision.patch_size = s.patch_size;
   v.lm = lm_config(s, tok, s.lm_hidden, s.lm_layers, s.lm_heads, s.lm_intermediate);
   v.processor = default_processor(v.vision);
+  if (v.vision.arch == VisionArch::kDinov2) {
+    // DINOv2's processor crops 224 px whatever the tower; ours is trained at image_size, with
+    // the processor's 256 / 224 resize-then-crop ratio kept.
+    v.processor.shortest_edge = static_cast<int>(std::lround(s.image_size * 256.0 / 224.0));
+    v.processor.crop_height = v.processor.crop_width = s.image_size;
+  }
   v.projector = parse_projector_type(s.projector, v.vision.hidden_size, v.lm.hidden_size, c.source);
   v.vision_feature_layer = s.vision_feature_layer;
   v.model_max_length = s.max_positions;
@@ -497,30 +501,6 @@ PaddedBatch pad_rows(const std::vector<const EncodedText*>& rows, int pad_id) {
   return out;
 }
 
-bool is_action_question(const std::string& question) {
-  return question.find("What should the robot do?") != std::string::npos;
-}
-
-// Per-token loss weights of an encoded dialog: `weight` on the tokens of the action answer, 1 on
-// every other token. A turn's tokens are found by encoding the dialog up to it (the template
-// tokenises turn by turn, so each prefix dialog is a prefix of the ids).
-std::vector<float> action_weights(const Tokenizer& tok, const std::vector<QaTurn>& turns, const EncodedText& full,
-                                  int image_token, bool task_prompt, double weight) {
-  std::vector<float> w(full.ids.size(), 1.0f);
-  size_t before = 0;
-  for (size_t q = 0; q < turns.size(); ++q) {
-    const std::vector<QaTurn> prefix(turns.begin(), turns.begin() + static_cast<long>(q) + 1);
-    const size_t upto = q + 1 == turns.size() ? full.ids.size()
-                                              : encode_dialog(tok, prefix, image_token, task_prompt).ids.size();
-    if (upto > full.ids.size()) throw std::logic_error("action_weights: a dialog prefix is longer than the dialog");
-    if (is_action_question(turns[q].question))
-      for (size_t i = before; i < upto; ++i)
-        if (full.labels[i] != -100) w[i] = static_cast<float>(weight);
-    before = upto;
-  }
-  return w;
-}
-
 // ---- stage 0: SigLIP image-text pre-training ---------------------------------------------------
 
 struct SiglipModel : torch::nn::Module {
@@ -892,7 +872,11 @@ StageResult train_sft(const TrainConfig& c, const RunOptions& o) {
   auto vlm = std::make_shared<Vlm>(vc, sim::derive_seed(c.seed, "sft/init"));
   copy_weights(vlm->vision_tower(), (foundation / "vision.safetensors").string());
   copy_weights(vlm->language_model(), (foundation / "lm.safetensors").string());
-  const bool lora = s.variant != "projector";
+  // projector | projector+lora | projector+lora+vision (the paper's Table 1) | full: vision,
+  // projector and every LM weight (no adapter: at these sizes LoRA's alpha / r = 0.25 scaling
+  // only slows the LM down).
+  const bool full = s.variant == "full";
+  const bool lora = s.variant != "projector" && !full;
   if (lora) {
     LoraConfig lc;
     lc.r = s.lora.r;
@@ -902,7 +886,7 @@ StageResult train_sft(const TrainConfig& c, const RunOptions& o) {
     lc.seed = sim::derive_seed(c.seed, "sft/lora");
     vlm->add_lora(lc);
   }
-  vlm->set_trainable(true, s.variant == "projector+lora+vision", false, lora);
+  vlm->set_trainable(true, s.variant == "projector+lora+vision" || full, full, lora);
   vlm->train(true);
 
   auto dialogs = read_conversations(data_file(c, "sft.json").string());
@@ -910,7 +894,8 @@ StageResult train_sft(const TrainConfig& c, const RunOptions& o) {
   std::vector<std::string> images;
   auto encode = [&](const std::vector<QaTurn>& turns) {
     EncodedText e = encode_dialog(*tok, turns, vc.image_token_index, c.task_prompt);
-    if (s.action_weight != 1.0) e.weights = action_weights(*tok, turns, e, vc.image_token_index, c.task_prompt, s.action_weight);
+    if (s.action_weight != 1.0)
+      e.weights = action_answer_weights(*tok, turns, e, vc.image_token_index, c.task_prompt, s.action_weight);
     return e;
   };
   for (const auto& d : dialogs) {

@@ -39,6 +39,8 @@ using Json = nlohmann::ordered_json;
 struct EvalArgs {
   std::string model;
   std::string data;
+  std::string train_data;  // where the majority baseline's train split is; empty: data
+  std::string split = "test";  // test: test.json; train: sft.json (does the model fit its data?)
   std::string out = "out/eval-model";
   std::string bert, sbert, glove, bert_baseline;
   int bert_layer = -1;
@@ -110,12 +112,15 @@ eval::PrecisionRecallF read_baseline(const std::string& path, int layer) {
 int run(const EvalArgs& a) {
   if (a.questions != "all" && a.questions != "action") throw UsageError("--questions must be all or action");
   const fs::path data(a.data);
-  const auto test = model::train::read_conversations((data / "test.json").string());
-  if (test.empty()) throw InputError({(data / "test.json").string(), 0, 0}, "no test samples");
+  if (a.split != "test" && a.split != "train") throw UsageError("--split must be test or train");
+  const fs::path scored = data / (a.split == "train" ? "sft.json" : "test.json");
+  const auto test = model::train::read_conversations(scored.string());
+  if (test.empty()) throw InputError({scored.string(), 0, 0}, "no samples to score");
   // The majority action of the train split (what "always answer the most common action" scores).
   std::map<std::string, long> train_actions;
-  if (fs::exists(data / "sft.json"))
-    for (const auto& d : model::train::read_conversations((data / "sft.json").string()))
+  const fs::path train_data = a.train_data.empty() ? data : fs::path(a.train_data);
+  if (fs::exists(train_data / "sft.json"))
+    for (const auto& d : model::train::read_conversations((train_data / "sft.json").string()))
       for (const auto& t : d.turns)
         if (t.question.find("What should the robot do?") != std::string::npos) train_actions[action_key(t.answer)] += 1;
   std::string majority;
@@ -154,7 +159,7 @@ int run(const EvalArgs& a) {
   if (!m->prompt_observation().empty())
     for (Item& it : items) {
       if (it.observation.empty())
-        throw InputError({(data / "test.json").string(), 0, 0},
+        throw InputError({scored.string(), 0, 0},
                          "sample " + it.question_id + " has no 'observation', but the model reads one "
                          "(export the test data with socnav dataset --observation)");
       it.question = it.observation + "\n" + it.question;
@@ -233,6 +238,7 @@ int run(const EvalArgs& a) {
 
   // Action accuracy and the confusion matrix.
   long correct = 0, total = 0, majority_correct = 0, unparseable = 0;
+  long maneuver_correct = 0;  // the maneuver right, whatever the speed
   std::map<std::string, std::map<std::string, long>> confusion;
   for (const auto& it : items) {
     if (it.category != std::string("action")) continue;
@@ -243,9 +249,11 @@ int run(const EvalArgs& a) {
     ++total;
     if (!pred.ok) ++unparseable;
     if (truth.ok && pred.ok && truth.action == pred.action) ++correct;
+    if (truth.ok && pred.ok && truth.action.maneuver == pred.action.maneuver) ++maneuver_correct;
     if (truth.ok && t == majority) ++majority_correct;
   }
   const double aa = total > 0 ? static_cast<double>(correct) / static_cast<double>(total) : kNaN;
+  const double aa_maneuver = total > 0 ? static_cast<double>(maneuver_correct) / static_cast<double>(total) : kNaN;
   const double majority_aa = total > 0 && majority_n > 0 ? static_cast<double>(majority_correct) / static_cast<double>(total) : kNaN;
   const double fps = action_seconds > 0 ? static_cast<double>(action_answers) / action_seconds : kNaN;
 
@@ -273,12 +281,14 @@ int run(const EvalArgs& a) {
   Json result = {{"model", model_dir},
                  {"model_description", m->describe()},
                  {"data", a.data},
+                 {"split", a.split},
                  {"test_samples", test.size()},
                  {"questions", a.questions},
                  {"answers", items.size()},
                  {"aa", num(aa)},
                  {"aa_correct", correct},
                  {"aa_total", total},
+                 {"aa_maneuver", num(aa_maneuver)},
                  {"unparseable_actions", unparseable},
                  {"majority_action", majority},
                  {"majority_aa", num(majority_aa)},
@@ -295,9 +305,9 @@ int run(const EvalArgs& a) {
   std::ostringstream md;
   md << "# eval-model: `" << model_dir << "` on `" << a.data << "`\n\n"
      << m->describe() << "\n\n"
-     << "| AA | majority-action AA | answers/s (action) | unparseable |\n|---|---|---|---|\n"
-     << "| " << cell(aa) << " (" << correct << "/" << total << ") | " << cell(majority_aa) << " (`" << majority
-     << "`) | " << cell(fps) << " | " << unparseable << " |\n\n"
+     << "| AA | maneuver-only AA | majority-action AA | answers/s (action) | unparseable |\n|---|---|---|---|---|\n"
+     << "| " << cell(aa) << " (" << correct << "/" << total << ") | " << cell(aa_maneuver) << " | "
+     << cell(majority_aa) << " (`" << majority << "`) | " << cell(fps) << " | " << unparseable << " |\n\n"
      << "| questions | n | BLEU-4 | ROUGE-L | BERTScore P | R | F1 | SBERT cos | SMS |\n|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& [cat, v] : metrics.items()) {
     auto g = [&](const char* k) { return v[k].is_null() ? std::string("n/a") : cell(v[k].get<double>()); };
@@ -341,6 +351,11 @@ CommandRegistrar reg("eval-model", [](CLI::App& app) -> std::function<int()> {
   auto* cmd = app.add_subcommand("eval-model", "Score a model's answers on a dataset's test split (AA, BLEU, ROUGE, BERTScore, SBERT, SMS)");
   cmd->add_option("--model", a->model, "Checkpoint folder (default: the embedded model)");
   cmd->add_option("--data", a->data, "Dataset folder (from socnav dataset)")->required();
+  cmd->add_option("--split", a->split, "Score the test split (test.json) or the train split (sft.json)")
+      ->capture_default_str();
+  cmd->add_option("--train-data", a->train_data,
+                  "Dataset whose train split gives the majority-action baseline (default: --data; "
+                  "set it when --data is a separate held-out export)");
   cmd->add_option("--out", a->out, "Output folder")->capture_default_str();
   cmd->add_option("--bert", a->bert, "BERTScore encoder folder (BERT / RoBERTa, safetensors)");
   cmd->add_option("--bert-layer", a->bert_layer, "Encoder layer for BERTScore (negative: from the end)")->capture_default_str();

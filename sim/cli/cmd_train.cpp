@@ -38,8 +38,9 @@ void print(const model::train::StageResult& r) {
 int run(const TrainArgs& a) {
   model::train::TrainConfig c = model::train::load_train_config(a.config);
   if (!a.variant.empty()) {
-    if (a.variant != "projector" && a.variant != "projector+lora" && a.variant != "projector+lora+vision")
-      throw UsageError("--variant must be projector, projector+lora or projector+lora+vision");
+    if (a.variant != "projector" && a.variant != "projector+lora" && a.variant != "projector+lora+vision" &&
+        a.variant != "full")
+      throw UsageError("--variant must be projector, projector+lora, projector+lora+vision or full");
     c.sft.variant = a.variant;
   }
   if (!a.loss.empty()) {
@@ -76,7 +77,7 @@ CommandRegistrar reg("train", [](CLI::App& app) -> std::function<int()> {
   auto* cmd = app.add_subcommand("train", "Train E-SocialNav: tokenizer, foundation, sft, dpo, all, report");
   cmd->add_option("stage", args->stage, "tokenizer | foundation | sft | dpo | all | report")->required();
   cmd->add_option("--config", args->config, "Training config YAML (socnav/train@1)")->required();
-  cmd->add_option("--variant", args->variant, "SFT variant: projector, projector+lora, projector+lora+vision");
+  cmd->add_option("--variant", args->variant, "SFT variant: projector, projector+lora, projector+lora+vision, full");
   cmd->add_option("--loss", args->loss, "DPO loss: paper (reference-free) or standard (frozen reference)");
   cmd->add_option("--init", args->init, "DPO: the SFT run to start from (folder under out)");
   cmd->add_option("--out", args->out, "Work folder (default: the config's out)");

@@ -131,7 +131,8 @@ Json appended_manifest(const Json& earlier, const Json& now) {
                 {"suite", now.at("suite")}, {"episodes", now.at("episodes")}};
   if (!m.contains("appended")) m["appended"] = Json::array();
   m["appended"].push_back(round);
-  return m;}
+  return m;
+}
 
 }  // namespace
 
@@ -173,8 +174,9 @@ ExportSummary export_dataset(const scenarios::Suite& suite, const ExportOptions&
     prepare_out_dir(o.out_dir);
   }
   bool used_ids = false, used_geometry = false;
-  long index = summary.train + summary.test;  // next sample id
-  const long end = index + o.samples;
+  const long first = summary.train + summary.test;  // id of this export's first sample
+  const long end = first + o.samples;
+  long index = first;  // next sample id
   std::map<std::string, long> taken_per_action;  // this export's frames, for the share cap
   const long per_action_cap = std::max(
       1L, static_cast<long>(std::floor(o.max_action_share * static_cast<double>(o.samples) + 1e-9)));
@@ -285,7 +287,7 @@ ExportSummary export_dataset(const scenarios::Suite& suite, const ExportOptions&
         sample_lines += meta.dump() + "\n";
         ++index;
         ++taken;
-        if (progress) progress(index - (end - o.samples));
+        if (progress) progress(index - first);
       };
       Episode episode(scenario, run);
       while (!episode.done() && taken < o.max_per_episode && index < end) episode.step();
@@ -294,7 +296,7 @@ ExportSummary export_dataset(const scenarios::Suite& suite, const ExportOptions&
     if (index == before_round && round > 0) break;  // the suite yields no frames at all
   }
   if (index < end)
-    throw std::invalid_argument("the suite gave only " + std::to_string(index - (end - o.samples)) + " of " +
+    throw std::invalid_argument("the suite gave only " + std::to_string(index - first) + " of " +
                                 std::to_string(o.samples) + " frames");
 
   summary.visibility_source = used_ids && used_geometry ? "mixed" : (used_ids ? "id-image" : "geometry");

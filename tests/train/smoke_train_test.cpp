@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "model/esocialnav.h"
+#include "model/tokenizer.h"
 #include "model/train/examples.h"
 #include "model/train/png_image.h"
 #include "model/train/train_config.h"
@@ -144,6 +145,7 @@ TEST(SmokeTraining, EveryStageRunsAndTheModelAnswers) {
   auto results = nlohmann::json::parse(slurp(eval_out / "results.json"));
   EXPECT_EQ(results["aa_total"].get<long>(), static_cast<long>(tests.size()));
   EXPECT_TRUE(results["majority_aa"].is_number());
+  EXPECT_GE(results["aa_maneuver"].get<double>(), results["aa"].get<double>());
   EXPECT_TRUE(results["metrics"]["all"]["rouge_l_f"].is_number());
   EXPECT_TRUE(results["metrics"]["all"]["bertscore_f1"].is_null());  // no encoder given
   // Bad input to eval-model: exit 2.
@@ -247,6 +249,46 @@ TEST(SmokeTraining, FactsObjectiveActionWeightAndObservationReachTheCheckpoint) 
                            "--threads 1 --out " + (out / "eval").string() + " --data ";
   EXPECT_EQ(std::system((eval + observation_dataset_dir().string() + " > /dev/null 2>&1").c_str()), 0);
   EXPECT_EQ(WEXITSTATUS(std::system((eval + dataset_dir().string() + " > /dev/null 2>&1").c_str())), 2);
+  fs::remove_all(out);
+}
+
+TEST(SmokeTraining, TheTable2FamiliesTrainAndLoad) {
+  // The paper's Table 2 grid: the config picks the vision tower and the LM family.
+  for (const auto& [vision, lm] : std::vector<std::pair<std::string, std::string>>{{"clip", "llama"},
+                                                                                 {"dinov2", "stablelm"}}) {
+    const fs::path out = fs::path(::testing::TempDir()) / ("socnav_smoke_" + vision + "_" + lm);
+    fs::remove_all(out);
+    TrainConfig c = smoke_config(out.string());
+    c.model.vision_arch = vision;
+    c.model.lm_arch = lm;
+    c.foundation.objective = "facts";
+    train_tokenizer(c, quiet());
+    train_foundation(c, quiet());
+    EXPECT_EQ(train_sft(c, quiet()).steps, 3) << vision << "+" << lm;
+    auto model = EsocialnavModel::load((out / "sft-projector").string(), {1});
+    EXPECT_NE(model->describe().find(vision == "clip" ? "clip" : "dinov2"), std::string::npos) << model->describe();
+    EXPECT_NE(model->describe().find(lm), std::string::npos) << model->describe();
+    fs::remove_all(out);
+  }
+}
+
+TEST(SmokeTraining, ActionWeightsLandOnTheActionAnswerOnly) {
+  const fs::path out = fs::path(::testing::TempDir()) / "socnav_smoke_weights";
+  fs::remove_all(out);
+  TrainConfig c = smoke_config(out.string());
+  train_tokenizer(c, quiet());
+  auto tok = load_tokenizer((out / "tokenizer" / "tokenizer.json").string());
+  const DialogSample d = read_conversations((dataset_dir() / "sft.json").string()).front();
+  const EncodedText e = encode_dialog(*tok, d.turns, -200, false);
+  const std::vector<float> w = action_answer_weights(*tok, d.turns, e, -200, false, 5.0);
+  ASSERT_EQ(w.size(), e.ids.size());
+  std::vector<int> heavy;
+  for (size_t i = 0; i < w.size(); ++i) {
+    if (w[i] == 5.0f) heavy.push_back(e.ids[i]);
+    else EXPECT_EQ(w[i], 1.0f);
+  }
+  ASSERT_TRUE(is_action_question(d.turns[3].question));
+  EXPECT_EQ(tok->decode(heavy), " " + d.turns[3].answer + "<|endoftext|>");  // after "ASSISTANT:"
   fs::remove_all(out);
 }
 

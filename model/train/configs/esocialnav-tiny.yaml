@@ -1,6 +1,10 @@
-# The embedded default model (model/weights/esocialnav-tiny/): sizes that train in well under
-# 90 minutes on a 2-core machine and answer in < 50 ms. Deviations from the paper's recipe are
-# marked DEVIATION and measured in model/weights/esocialnav-tiny/MODEL.md.
+# The embedded default model (model/weights/esocialnav-tiny/), issue 13's recipe: a model that
+# decides from what it is shown. Sizes train in well under 90 minutes on a 2-core machine and
+# answer in < 50 ms. Each change from the paper is marked DEVIATION and measured in
+# model/weights/esocialnav-tiny/MODEL.md (ablation table).
+# Data: socnav dataset model/train/configs/data_suite.yaml --out out/data/esocialnav-tiny
+#   --samples 2000 --split 0.8 --seed 0 --stride 2 --skip 1 --max-per-episode 6
+#   --max-described 3 --max-action-share 0.35 --observation route,speed
 format: socnav/train@1
 data: out/data/esocialnav-tiny
 out: out/train/esocialnav-tiny
@@ -15,28 +19,28 @@ model:
   lm: {hidden: 128, layers: 2, heads: 4, intermediate: 512}
   max_positions: 512
   projector: mlp2x_gelu
-  vision_feature_layer: -2
+  vision_feature_layer: -1  # DEVIATION: paper -2; the facts objective trains the layer the VLM reads
+  observation: [route, speed]  # DEVIATION: the route to the goal and the robot's speed in words
 tokenizer: {vocab_size: 768, min_frequency: 2}
 foundation:
-  vision: {epochs: 20, lr: 1.0e-3, warmup: 0.05, weight_decay: 0.01, batch: 32}
+  objective: facts         # DEVIATION: supervised facts + teacher action instead of SigLIP captions
+  mirror: true             # every other epoch left-right flipped, targets mirrored
+  vision: {epochs: 30, lr: 1.0e-3, warmup: 0.05, weight_decay: 0.05, batch: 32}
   lm: {epochs: 2, lr: 2.0e-3, warmup: 0.05, weight_decay: 0.01, batch: 16}
-  embed_dim: 96
-  text_hidden: 96
-  text_layers: 1
-  text_heads: 4
 sft:
-  variant: projector
-  epochs: 10               # DEVIATION: paper 20 (compute: the whole recipe must train in < 90 min on 2 cores)
-  lr: 1.0e-3               # DEVIATION: paper 5e-5 (far too low for a freshly initialised projector in 10 epochs)
+  variant: full            # DEVIATION: vision + projector + the whole LM (the paper: projector only)
+  epochs: 4                # DEVIATION: paper 20 (compute)
+  lr: 5.0e-4               # DEVIATION: paper 5e-5
   warmup: 0.03             # paper
   batch: 16
   single_turn: action      # DEVIATION: also the action question alone (what the policy asks)
+  action_weight: 10        # DEVIATION: the decision's tokens weigh 10x the other answers'
   lora: {r: 64, alpha: 16, dropout: 0.05}
 dpo:
-  init: sft-projector
+  init: sft-full
   loss: paper              # reference-free, summed log-probs, as the paper writes it
   beta: 0.1                # paper
-  epochs: 2                # DEVIATION: paper 5
+  epochs: 1                # DEVIATION: paper 5
   lr: 1.0e-4               # DEVIATION: paper 5e-5
   warmup: 0.03
   batch: 8
