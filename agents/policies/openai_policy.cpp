@@ -4,6 +4,7 @@
 #include <cstdlib>
 #include <stdexcept>
 
+#include "agents/planning/route_words.h"
 #include "model/http_client.h"
 
 namespace socnav::agents {
@@ -13,8 +14,11 @@ constexpr const char* kActionQuestion = "What should the robot do?";
 
 class OpenAiPolicy : public Policy {
  public:
-  OpenAiPolicy(model::ChatClientOptions options, std::string question)
-      : client_(std::move(options)), question_(std::move(question)) {}
+  OpenAiPolicy(model::ChatClientOptions options, std::string question,
+               std::vector<std::string> observation)
+      : client_(std::move(options)),
+        question_(std::move(question)),
+        observation_(std::move(observation)) {}
 
   std::string name() const override { return "openai-compatible"; }
   bool needs_image() const override { return true; }
@@ -26,7 +30,7 @@ class OpenAiPolicy : public Policy {
       d.status = "no_image: the episode gave the policy no frame";
       return d;
     }
-    model::ChatReply reply = client_.ask(*obs.image, question_);
+    model::ChatReply reply = client_.ask(*obs.image, prompt(obs));
     d.timings_ms["api_ms"] = reply.ms;
     d.timings_ms["attempts"] = reply.attempts;
     if (!reply.ok) {
@@ -44,8 +48,19 @@ class OpenAiPolicy : public Policy {
   }
 
  private:
+  // A served model trained with observation sentences (its config's socnav_prompt_observation)
+  // must be asked with them, as the esocialnav policy asks in process.
+  std::string prompt(const Observation& obs) {
+    if (observation_.empty()) return question_;
+    if (!route_) route_ = std::make_unique<RouteField>(
+                     robot_route_field(obs.scenario, obs.snapshot.robot.radius));
+    return observation_text(observation_, *route_, obs.snapshot.robot) + "\n" + question_;
+  }
+
   model::ChatClient client_;
   std::string question_;
+  std::vector<std::string> observation_;
+  std::unique_ptr<RouteField> route_;  // built at the first decision (the scenario's map)
 };
 
 }  // namespace
@@ -54,7 +69,7 @@ std::unique_ptr<Policy> make_openai_policy(const scenarios::PolicySpec& spec,
                                            const PolicyOptions& options) {
   const auto& p = spec.params;
   p.check_keys({"endpoint", "api_model", "question", "timeout_s", "connect_timeout_s", "retries",
-                "backoff_s", "max_tokens", "temperature"});
+                "backoff_s", "max_tokens", "temperature", "observation"});
   model::ChatClientOptions o;
   o.endpoint = !options.endpoint.empty() ? options.endpoint : p.string("endpoint", "");
   if (o.endpoint.empty())
@@ -70,7 +85,17 @@ std::unique_ptr<Policy> make_openai_policy(const scenarios::PolicySpec& spec,
   o.temperature = p.number("temperature", o.temperature, 0, 2);
   if (const char* key = std::getenv("SOCNAV_API_KEY")) o.api_key = key;
   std::string question = p.string("question", kActionQuestion);
-  return std::make_unique<OpenAiPolicy>(o, question);
+  std::vector<std::string> observation;
+  if (const auto* list = p.find("observation")) {
+    if (!list->is_list()) list->fail("expected a list of observation kinds (route, speed)");
+    for (const auto& kind : list->list) observation.push_back(kind.as_string());
+    try {
+      check_observation_kinds(observation);
+    } catch (const std::invalid_argument& e) {
+      list->fail(e.what());
+    }
+  }
+  return std::make_unique<OpenAiPolicy>(o, question, observation);
 }
 
 }  // namespace socnav::agents

@@ -209,6 +209,11 @@ TEST(OpenAiPolicy, SameEpisodeAsTheEmbeddedModelInProcess) {
   auto render = [](const sim::Snapshot& snap, const scenarios::Scenario&) {
     return frame(64, 48, static_cast<int>(snap.t * 2) % 2 == 0);
   };
+  // The served model reads the route and speed sentences: the HTTP policy must write them too.
+  ASSERT_EQ(net->prompt_observation(), (std::vector<std::string>{"route", "speed"}));
+  scenario.policy.params = scenarios::parse_yaml(
+      "{endpoint: \"http://127.0.0.1:1\", retries: 0, timeout_s: 5, observation: [route, speed]}",
+      "api_policy_test.yaml");
   sim::RunOptions over_http;
   over_http.policy = "openai-compatible";
   over_http.endpoint = server.url();
