@@ -687,6 +687,7 @@ VlmConfig vlm_preset(const std::string& name) {
     c.lm.head_dim = 32;
     c.lm.intermediate_size = 512;
     c.lm.max_position_embeddings = 512;
+    c.vision_feature_layer = -1;  // the facts foundation trains the last layer, which the VLM reads
   } else {
     throw std::invalid_argument("unknown model preset '" + name +
                                 "' (known: phi2-siglip, tiny, esocialnav-tiny)");
