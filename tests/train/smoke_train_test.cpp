@@ -292,6 +292,36 @@ TEST(SmokeTraining, ActionWeightsLandOnTheActionAnswerOnly) {
   fs::remove_all(out);
 }
 
+TEST(SmokeTraining, BrokenFactsAreInputErrorsAtTheLine) {
+  const fs::path data = fs::path(::testing::TempDir()) / "socnav_broken_facts";
+  const fs::path out = fs::path(::testing::TempDir()) / "socnav_broken_facts_out";
+  for (const auto& d : {data, out}) fs::remove_all(d);
+  fs::copy(observation_dataset_dir(), data, fs::copy_options::recursive);
+  TrainConfig c = smoke_config(out.string());
+  c.data = data.string();
+  c.model.observation = {"route", "speed"};
+  c.foundation.objective = "facts";
+  train_tokenizer(c, quiet());
+  auto expect_error = [&](const std::string& second_line, const std::string& what) {
+    std::istringstream in(slurp(observation_dataset_dir() / "samples.jsonl"));
+    std::string first, line, rest;
+    std::getline(in, first);
+    std::getline(in, line);  // replaced
+    while (std::getline(in, line)) rest += line + "\n";
+    std::ofstream(data / "samples.jsonl", std::ios::trunc) << first << "\n" << second_line << "\n" << rest;
+    try {
+      train_foundation(c, quiet());
+      FAIL() << "no error for " << second_line;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
+    }
+  };
+  expect_error("{\"id\": \"000001\", \"action\": \"x\", \"facts\": [1, 0]}", "samples.jsonl:2:1");
+  expect_error("not json", "samples.jsonl:2:1");
+  expect_error("{\"id\": \"000001\", \"action\": \"x\"}", "facts");
+  for (const auto& d : {data, out}) fs::remove_all(d);
+}
+
 TEST(SmokeTraining, ObservationTheDatasetLacksIsAnErrorAtTheKey) {
   const fs::path out = fs::path(::testing::TempDir()) / "socnav_smoke_no_observation";
   fs::remove_all(out);
