@@ -10,6 +10,36 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
+using OpenSet = std::priority_queue<std::pair<double, int>, std::vector<std::pair<double, int>>,
+                                    std::greater<std::pair<double, int>>>;
+
+// Dijkstra on the 8-connected grid (nx columns, cell size h) from the cells queued in `open`:
+// `enterable(x, y)` says which cells may get a lower cost, `passable(x, y)` which cells a
+// diagonal move may brush (diagonals never cut a blocked corner).
+template <class Enterable, class Passable>
+void expand(OpenSet& open, std::vector<double>& cost, int nx, double h, Enterable enterable,
+            Passable passable) {
+  const int dx8[8] = {1, -1, 0, 0, 1, 1, -1, -1};
+  const int dy8[8] = {0, 0, 1, -1, 1, -1, 1, -1};
+  while (!open.empty()) {
+    auto [c, cell] = open.top();
+    open.pop();
+    if (c > cost[cell]) continue;
+    const int x = cell % nx, y = cell / nx;
+    for (int k = 0; k < 8; ++k) {
+      const int u = x + dx8[k], v = y + dy8[k];
+      if (!enterable(u, v)) continue;
+      if (k >= 4 && (!passable(u, y) || !passable(x, v))) continue;
+      const int n = v * nx + u;
+      const double nc = c + (k < 4 ? h : h * M_SQRT2);
+      if (nc < cost[n]) {
+        cost[n] = nc;
+        open.push({nc, n});
+      }
+    }
+  }
+}
+
 double segment_distance(const sim::Segment& s, const sim::Segment& t) {
   if (sim::segments_intersect(s, t)) return 0.0;
   return std::min({sim::distance_to_segment(s.a, t), sim::distance_to_segment(s.b, t),
@@ -89,31 +119,13 @@ RouteField::RouteField(const sim::StaticMap& map, sim::Vec2 goal, double clearan
   }
   if (start < 0) return;  // unreachable goal: every cost stays +inf
   start_ = start;
-  using Item = std::pair<double, int>;
-  std::priority_queue<Item, std::vector<Item>, std::greater<Item>> open;
+  OpenSet open;
   cost_[start] = (centre(start) - goal).norm();
   open.push({cost_[start], start});
-  const int dx8[8] = {1, -1, 0, 0, 1, 1, -1, -1};
-  const int dy8[8] = {0, 0, 1, -1, 1, -1, 1, -1};
-  while (!open.empty()) {
-    auto [c, cell] = open.top();
-    open.pop();
-    if (c > cost_[cell]) continue;
-    int x = cell % nx_, y = cell / nx_;
-    for (int k = 0; k < 8; ++k) {
-      int u = x + dx8[k], v = y + dy8[k];
-      if (u < 0 || v < 0 || u >= nx_ || v >= ny_) continue;
-      int n = v * nx_ + u;
-      if (!free[n]) continue;
-      // Diagonal moves may not cut a blocked corner.
-      if (k >= 4 && (!free[y * nx_ + u] || !free[v * nx_ + x])) continue;
-      double nc = c + (k < 4 ? h_ : h_ * M_SQRT2);
-      if (nc < cost_[n]) {
-        cost_[n] = nc;
-        open.push({nc, n});
-      }
-    }
-  }
+  auto walkable = [&](int x, int y) {
+    return x >= 0 && y >= 0 && x < nx_ && y < ny_ && free[y * nx_ + x];
+  };
+  expand(open, cost_, nx_, h_, walkable, walkable);
 }
 
 RouteField::RouteField(const RouteField& base, const std::vector<Disc>& discs, sim::Vec2 c,
@@ -145,8 +157,7 @@ RouteField::RouteField(const RouteField& base, const std::vector<Disc>& discs, s
     if (inside(x, y)) return free[(y - iy0) * wx + (x - ix0)] != 0;
     return std::isfinite(base.cost_[y * nx_ + x]);
   };
-  using Item = std::pair<double, int>;
-  std::priority_queue<Item, std::vector<Item>, std::greater<Item>> open;
+  OpenSet open;
   // Seeds: the ring just outside the window (base costs, fixed) and the goal's cell.
   for (int y = iy0 - 1; y <= iy1 + 1; ++y)
     for (int x = ix0 - 1; x <= ix1 + 1; ++x) {
@@ -158,25 +169,8 @@ RouteField::RouteField(const RouteField& base, const std::vector<Disc>& discs, s
     cost_[start_] = base.cost_[start_];
     open.push({cost_[start_], start_});
   }
-  const int dx8[8] = {1, -1, 0, 0, 1, 1, -1, -1};
-  const int dy8[8] = {0, 0, 1, -1, 1, -1, 1, -1};
-  while (!open.empty()) {
-    auto [cost, cell] = open.top();
-    open.pop();
-    if (cost > cost_[cell]) continue;
-    int x = cell % nx_, y = cell / nx_;
-    for (int k = 0; k < 8; ++k) {
-      int u = x + dx8[k], v = y + dy8[k];
-      if (!inside(u, v) || !is_free(u, v)) continue;
-      if (k >= 4 && (!is_free(u, y) || !is_free(x, v))) continue;
-      int n = v * nx_ + u;
-      double nc = cost + (k < 4 ? h_ : h_ * M_SQRT2);
-      if (nc < cost_[n]) {
-        cost_[n] = nc;
-        open.push({nc, n});
-      }
-    }
-  }
+  // Only the window's costs change; its ring and the rest keep the base costs.
+  expand(open, cost_, nx_, h_, [&](int x, int y) { return inside(x, y) && is_free(x, y); }, is_free);
 }
 
 int RouteField::cell_of(sim::Vec2 p) const {

@@ -48,29 +48,39 @@ sim::dataset::DatasetFrame blocks(const sim::Snapshot& snap, const scenarios::Sc
   return f;
 }
 
+// A tiny export of frontal_approach (16 frames, 3 episodes) into DIR under the test temp folder.
+fs::path export_smoke_dataset(const std::string& dir, const std::vector<std::string>& observation) {
+  fs::path d = fs::path(::testing::TempDir()) / dir;
+  fs::remove_all(d);
+  scenarios::Suite suite;
+  suite.name = "smoke";
+  for (int s = 0; s < 3; ++s) {
+    scenarios::EpisodeSpec e;
+    e.scenario_file = kFrontal;
+    e.scenario_name = "frontal_approach";
+    e.seed = static_cast<std::uint64_t>(s);
+    suite.episodes.push_back(e);
+  }
+  sim::dataset::ExportOptions o;
+  o.out_dir = d.string();
+  o.samples = 16;
+  o.split = 0.75;
+  o.stride = 2;
+  o.max_per_episode = 4;
+  o.teacher = "goal-straight";
+  o.observation = observation;
+  sim::dataset::export_dataset(suite, o, blocks);
+  return d;
+}
+
 const fs::path& dataset_dir() {
-  static const fs::path dir = [] {
-    fs::path d = fs::path(::testing::TempDir()) / "socnav_smoke_data";
-    fs::remove_all(d);
-    scenarios::Suite suite;
-    suite.name = "smoke";
-    for (int s = 0; s < 3; ++s) {
-      scenarios::EpisodeSpec e;
-      e.scenario_file = kFrontal;
-      e.scenario_name = "frontal_approach";
-      e.seed = static_cast<std::uint64_t>(s);
-      suite.episodes.push_back(e);
-    }
-    sim::dataset::ExportOptions o;
-    o.out_dir = d.string();
-    o.samples = 16;
-    o.split = 0.75;
-    o.stride = 2;
-    o.max_per_episode = 4;
-    o.teacher = "goal-straight";
-    sim::dataset::export_dataset(suite, o, blocks);
-    return d;
-  }();
+  static const fs::path dir = export_smoke_dataset("socnav_smoke_data", {});
+  return dir;
+}
+
+// The same frames with the route and speed sentences in their prompts.
+const fs::path& observation_dataset_dir() {
+  static const fs::path dir = export_smoke_dataset("socnav_smoke_data_observation", {"route", "speed"});
   return dir;
 }
 
@@ -178,34 +188,6 @@ TEST(SmokeTraining, ResumedRunEqualsUninterrupted) {
   EXPECT_EQ(csv_rows(b / "sft-projector" / "loss.csv"), 4);
   EXPECT_EQ(slurp(a / "sft-projector" / "model.safetensors"), slurp(b / "sft-projector" / "model.safetensors"));
   for (const auto& d : {a, b}) fs::remove_all(d);
-}
-
-// The same tiny dataset with the route and speed sentences in its prompts.
-const fs::path& observation_dataset_dir() {
-  static const fs::path dir = [] {
-    fs::path d = fs::path(::testing::TempDir()) / "socnav_smoke_data_observation";
-    fs::remove_all(d);
-    scenarios::Suite suite;
-    suite.name = "smoke";
-    for (int s = 0; s < 3; ++s) {
-      scenarios::EpisodeSpec e;
-      e.scenario_file = kFrontal;
-      e.scenario_name = "frontal_approach";
-      e.seed = static_cast<std::uint64_t>(s);
-      suite.episodes.push_back(e);
-    }
-    sim::dataset::ExportOptions o;
-    o.out_dir = d.string();
-    o.samples = 16;
-    o.split = 0.75;
-    o.stride = 2;
-    o.max_per_episode = 4;
-    o.teacher = "goal-straight";
-    o.observation = {"route", "speed"};
-    sim::dataset::export_dataset(suite, o, blocks);
-    return d;
-  }();
-  return dir;
 }
 
 TEST(SmokeTraining, FactsObjectiveActionWeightAndObservationReachTheCheckpoint) {
