@@ -55,7 +55,8 @@ const std::vector<std::unique_ptr<Metric>>& metric_catalogue() {
     detail::add_safety_metrics(b);
     detail::add_proxemics_metrics(b);
     detail::add_impact_metrics(b);
-    detail::add_tool_metrics(b);
+    detail::add_hunav_metrics(b);
+    detail::add_socnavbench_sean_metrics(b);
     return out;
   }();
   return catalogue;

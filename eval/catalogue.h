@@ -46,6 +46,7 @@ struct ForceSums {
 ForceSums force_sums(const MetricContext& c, double w);
 
 // Other tools' definitions that differ from socnav's (ids prefixed with the tool's name).
-void add_tool_metrics(CatalogueBuilder& b);
+void add_hunav_metrics(CatalogueBuilder& b);             // metrics_tools.cpp
+void add_socnavbench_sean_metrics(CatalogueBuilder& b);  // metrics_tools_socnavbench.cpp
 
 }  // namespace socnav::eval::detail
