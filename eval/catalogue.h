@@ -48,5 +48,6 @@ ForceSums force_sums(const MetricContext& c, double w);
 // Other tools' definitions that differ from socnav's (ids prefixed with the tool's name).
 void add_hunav_metrics(CatalogueBuilder& b);             // metrics_tools.cpp
 void add_socnavbench_sean_metrics(CatalogueBuilder& b);  // metrics_tools_socnavbench.cpp
+void add_crowdnav_metrics(CatalogueBuilder& b);          // metrics_tools_crowdnav.cpp
 
 }  // namespace socnav::eval::detail

@@ -119,7 +119,35 @@ void MetricContext::find_collisions() {
       else events_at[e.t].push_back(&e);
     }
   }
-  if (geometric) {
+  if (geometric && params.recount_contact) {
+    // SocNavBench (agents/agent_base.py _collision_in_group, recorded_human.py sense): every
+    // person in contact whose own cool-down has run out starts a new window; the robot's check
+    // returns at the first of them, so one collision per step at most.
+    std::vector<double> window_end;
+    for (size_t i = 0; i < steps(); ++i) {
+      const auto& people = log.steps[i].people;
+      const double t = log.steps[i].t;
+      window_end.resize(people.size(), -kInf);
+      const auto found = events_at.find(t);
+      bool counted = false;
+      for (size_t k = 0; k < people.size(); ++k) {
+        const sim::Event* event = nullptr;
+        if (found != events_at.end())
+          for (const auto* e : found->second)
+            if (e->other == static_cast<int>(k)) event = e;
+        bool in = event != nullptr ||
+                  (people[k].active && surface_distance(i, k) < params.collision_distance);
+        if (!in || t < window_end[k] - 1e-9) continue;
+        window_end[k] = t + params.collision_cooldown;
+        if (counted) continue;
+        counted = true;
+        bool fault = event ? event->robot_at_fault
+                           : robot_at_fault(robot[i + 1].p, robot[i + 1].velocity(),
+                                            people[k].position, people[k].velocity);
+        collisions.push_back({t, false, static_cast<int>(k), fault});
+      }
+    }
+  } else if (geometric) {
     // A person collision starts when d_s drops below the threshold or a contact begins, after a
     // step without either: one collision per approach, never one per step.
     std::vector<bool> was_in;
@@ -146,7 +174,19 @@ void MetricContext::find_collisions() {
   }
   std::stable_sort(collisions.begin(), collisions.end(),
                    [](const Collision& a, const Collision& b) { return a.t < b.t; });
-  if (params.collision_cooldown > 0) {
+  if (params.collision_cooldown > 0 && params.cooldown_per_person) {
+    // One window per person and one for the walls (key -1).
+    std::map<int, double> last;
+    std::vector<Collision> kept;
+    for (const auto& c : collisions) {
+      const int key = c.wall ? -1 : c.person;
+      auto it = last.find(key);
+      if (it != last.end() && c.t - it->second < params.collision_cooldown - 1e-9) continue;
+      last[key] = c.t;
+      kept.push_back(c);
+    }
+    collisions = std::move(kept);
+  } else if (params.collision_cooldown > 0) {
     std::vector<Collision> kept;
     for (const auto& c : collisions)
       if (kept.empty() || c.t - kept.back().t >= params.collision_cooldown - 1e-9) kept.push_back(c);
@@ -177,7 +217,7 @@ void MetricContext::find_success() {
   if (std::isnan(reach_time_)) return;
   success_ = reach_time_ <= info.time_limit + 1e-9;
   for (const auto& c : collisions)
-    if (c.t < reach_time_) success_ = false;
+    if (c.t < reach_time_ && (c.wall || params.person_collision_ends_episode)) success_ = false;
   if (!success_) reach_time_ = kNaN;
 }
 

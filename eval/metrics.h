@@ -50,6 +50,14 @@ struct MetricParams {
   double collision_distance = -std::numeric_limits<double>::infinity();  // m: d_s below it is
                                     // a collision besides the simulator's contact events
   double collision_cooldown = 0;    // s: contacts closer in time than this count once
+  bool cooldown_per_person = false; // each person (and the walls) has its own cool-down window
+                                    // (SocNavBench); false: one window for all contacts
+  bool recount_contact = false;     // every step in contact (event or d_s < collision_distance)
+                                    // is a new collision once the person's window has passed,
+                                    // at most one person per step (SocNavBench's robot check)
+  bool person_collision_ends_episode = true;  // false: a person collision does not stop a
+                                    // later arrival from counting as success (SocNavBench
+                                    // keep_episode_running); wall collisions always do
   double stall_speed = 0.05;        // m/s (robot_sf)
   double stall_angular_speed = std::numeric_limits<double>::infinity();  // rad/s
   double progress_window = 5;       // s (robot_sf failure to progress)

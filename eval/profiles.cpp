@@ -57,19 +57,27 @@ MetricProfile hunav_profile() {
 MetricProfile socnavbench_profile() {
   MetricProfile p;
   p.name = "socnavbench";
-  p.description = "SocNavBench (metrics_sim_utils.py): 0.3 m goal radius, collisions with a 1 s "
-                  "cool-down, per-step motion energy";
+  p.description = "SocNavBench 2724ea8 (metrics_sim_utils.py): 0.3 m goal radius, contacts "
+                  "recounted per person after a 1 s cool-down, success after person collisions";
   p.params.goal_radius = 0.3;
+  p.params.collision_distance = 0;  // _collision_in_group: d_c < r_r + r_k, every step
   p.params.collision_cooldown = 1.0;
+  p.params.cooldown_per_person = true;
+  p.params.recount_contact = true;
+  p.params.person_collision_ends_episode = false;  // keep_episode_running = True
   p.outputs = {
       {"success", "success"},
-      {"timeout", "timeout"},
+      {"termination_cause_pedestrian_collision", "socnavbench.termination_pedestrian_collision"},
+      {"termination_cause_obstacle_collision", "socnavbench.termination_obstacle_collision"},
+      {"termination_cause_timeout", "socnavbench.termination_timeout"},
       {"pedestrian_collisions", "collisions_person"},
       {"obstacle_collisions", "collisions_wall"},
       {"total_sim_time_taken", "duration"},
+      {"sim_time_budget", "socnavbench.sim_time_budget"},
       {"path_length", "path_length"},
-      {"path_length_ratio", "path_length_ratio"},
+      {"path_length_ratio", "socnavbench.path_length_ratio"},
       {"path_irregularity", "socnavbench.path_irregularity"},
+      {"path_irregularity_as_coded", "socnavbench.path_irregularity_as_coded"},
       {"goal_traversal_ratio", "socnavbench.goal_traversal_ratio"},
       {"robot_speed_avg", "speed_avg"},
       {"robot_speed_max", "speed_max"},
@@ -89,19 +97,21 @@ MetricProfile socnavbench_profile() {
 MetricProfile crowdnav_profile() {
   MetricProfile p;
   p.name = "crowdnav";
-  p.description = "CrowdNav (crowd_sim): goal radius = robot radius, collision when d_s < 0, "
-                  "danger when d_s < 0.2 m";
+  p.description = "CrowdNav 20d6780 (crowd_sim.py step, explorer.py run_k_episodes): goal within "
+                  "r_r, collision on the step's closest approach, danger d_s < 0.2 m on "
+                  "non-terminal steps, timeout at limit - 1 s, discounted reward";
   p.params.goal_radius = 0;  // the robot radius
   p.params.collision_distance = 0;
-  p.params.danger_distance = 0.2;
+  p.params.danger_distance = 0.2;  // env.config [reward] discomfort_dist
   p.outputs = {
-      {"success", "success"},
-      {"collision", "collision"},
-      {"timeout", "timeout"},
-      {"navigation_time", "time_to_goal"},
-      {"danger_frequency", "danger_frequency"},
-      {"min_separation_in_danger", "danger_mean_separation"},
-      {"path_length", "path_length"},
+      {"success", "crowdnav.success"},
+      {"collision", "crowdnav.collision"},
+      {"timeout", "crowdnav.timeout"},
+      {"navigation_time", "crowdnav.navigation_time"},
+      {"danger_frequency", "crowdnav.danger_frequency"},
+      {"min_separation_in_danger", "crowdnav.min_separation_in_danger"},
+      {"total_reward", "crowdnav.total_reward"},
+      {"path_length", "path_length"},  // socnav's, not a CrowdNav output
   };
   return p;
 }

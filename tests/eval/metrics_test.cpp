@@ -282,8 +282,10 @@ TEST(Metrics, DangerNearMissAndYield) {
   EXPECT_NEAR(m(v, "yield_ratio"), 2.0 / 3.0, 1e-12);
   EXPECT_NEAR(m(v, "backup_ratio"), 1.0 / 3.0, 1e-12);
   EXPECT_NEAR(m(v, "stalled_time"), 1.0, 1e-12);  // two still steps of 0.5 s
+  // CrowdNav measures the closest approach along each step from its start: the third step
+  // starts at d_s = 0.15 m, so all three are Danger steps there.
   MetricValues c = b.metrics("crowdnav");
-  EXPECT_NEAR(m(c, "danger_frequency"), 2.0 / 3.0, 1e-12);
+  EXPECT_NEAR(m(c, "danger_frequency"), 3.0 / 3.0, 1e-12);
 }
 
 TEST(Metrics, CollisionsByKindFaultAndCooldown) {

@@ -1,0 +1,200 @@
+// The crowdnav and socnavbench profiles against values worked out by hand from the tools' own
+// code (CrowdNav 20d6780 crowd_sim.py step() / explorer.py run_k_episodes(); SocNavBench 2724ea8
+// metrics_sim_utils.py, agents/agent_base.py), on small hand-built logs.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "eval/metrics.h"
+
+namespace socnav::eval {
+namespace {
+
+using sim::Vec2;
+
+// Robot samples at t = dt, 2 dt, ...; people added to every step so far.
+struct ToolLog {
+  sim::EpisodeLog log;
+  EpisodeInfo info;
+  explicit ToolLog(double dt) {
+    log.dt = dt;
+    info.robot_radius = 0.3;
+    info.max_speed = 1.0;
+  }
+  ToolLog& robot(double x, double y = 0) {
+    sim::StepRecord s;
+    s.t = static_cast<double>(log.steps.size() + 1) * log.dt;
+    s.robot.pose = {x, y, 0};
+    log.steps.push_back(s);
+    return *this;
+  }
+  // Person with position pos(i) and logged velocity vel at log step i.
+  template <class P>
+  ToolLog& person(P pos, Vec2 vel = {0, 0}, double radius = 0.25) {
+    for (size_t i = 0; i < log.steps.size(); ++i) {
+      sim::PersonState ps;
+      ps.id = static_cast<int>(log.steps[i].people.size());
+      ps.position = pos(i);
+      ps.velocity = vel;
+      log.steps[i].people.push_back(ps);
+    }
+    sim::PersonAttributes a;
+    a.radius = radius;
+    log.attributes.push_back(a);
+    return *this;
+  }
+  ToolLog& contact(double t, int person) {
+    log.events.push_back({t, sim::EventKind::kCollisionPerson, person, true});
+    return *this;
+  }
+  MetricValues metrics(const std::string& profile) { return compute_metrics(log, info, profile); }
+};
+
+double m(const MetricValues& v, const std::string& name) {
+  for (const auto& [n, x] : v)
+    if (n == name) return x;
+  ADD_FAILURE() << "no metric " << name;
+  return 0;
+}
+
+// Robot creeping +x at 0.4 m/s (0.1 m per 0.25 s step) into a still person at (1.2, 0):
+// r_r + r_k = 0.55, so the closest approach of step i is 1.2 - 0.1 (i + 1) - 0.55:
+// 0.55 0.45 0.35 0.25 0.15 0.05 -0.05 -> Danger at steps 4 and 5, Collision at step 6.
+ToolLog crowdnav_collision_episode() {
+  ToolLog b(0.25);
+  for (int i = 1; i <= 7; ++i) b.robot(0.1 * i);
+  b.person([](size_t) { return Vec2(1.2, 0); });
+  b.info.goal = {5, 0};
+  b.info.time_limit = 25;
+  b.contact(1.75, 0);
+  b.log.outcome = sim::Outcome::kCollision;
+  return b;
+}
+
+TEST(CrowdNavProfile, CollisionEpisodeLeavesTheCollisionStepOutOfDanger) {
+  ToolLog b = crowdnav_collision_episode();
+  MetricValues c = b.metrics("crowdnav");
+  EXPECT_EQ(m(c, "success"), 0);
+  EXPECT_EQ(m(c, "collision"), 1);
+  EXPECT_EQ(m(c, "timeout"), 0);
+  EXPECT_TRUE(std::isnan(m(c, "navigation_time")));
+  // too_close = 2 over num_step = global_time / dt = 1.75 / 0.25 = 7.
+  EXPECT_NEAR(m(c, "danger_frequency"), 2.0 / 7.0, 1e-12);
+  EXPECT_NEAR(m(c, "min_separation_in_danger"), (0.15 + 0.05) / 2, 1e-9);
+  // Rewards: (0.15 - 0.2) 0.5 0.25, (0.05 - 0.2) 0.5 0.25, -0.25; discount 0.9^(t 0.25 1).
+  double reward = -0.00625 * std::pow(0.9, 1.0) - 0.01875 * std::pow(0.9, 1.25) -
+                  0.25 * std::pow(0.9, 1.5);
+  EXPECT_NEAR(m(c, "total_reward"), reward, 1e-9);
+  // socnav's own danger metrics count every step closer than 0.2 m, the contact step too.
+  MetricValues s = b.metrics("socnav");
+  EXPECT_NEAR(m(s, "danger_frequency"), 3.0 / 7.0, 1e-12);
+  EXPECT_NEAR(m(s, "danger_mean_separation"), (0.15 + 0.05 - 0.05) / 3, 1e-9);
+}
+
+TEST(CrowdNavProfile, DangerIsTheClosestApproachAlongTheStep) {
+  // A person crossing 0.7 m from a still robot at 2 m/s: the end-of-step samples (x = -1.5,
+  // -0.5, 0.5, 1.5) stay at d_s = hypot(0.5, 0.7) - 0.55 = 0.31 m, but step 2 sweeps past at
+  // 0.7 m (d_s = 0.15 m) from its start-of-step state.
+  ToolLog b(0.5);
+  for (int i = 0; i < 4; ++i) b.robot(0);
+  b.person([](size_t i) { return Vec2(-1.5 + static_cast<double>(i), 0.7); }, {2, 0});
+  b.info.goal = {5, 0};
+  MetricValues c = b.metrics("crowdnav");
+  EXPECT_NEAR(m(c, "danger_frequency"), 1.0 / 4.0, 1e-12);  // no terminal step: 4 steps
+  EXPECT_NEAR(m(c, "min_separation_in_danger"), 0.15, 1e-9);
+  EXPECT_NEAR(m(c, "total_reward"), std::pow(0.9, 2 * 0.5) * (0.15 - 0.2) * 0.5 * 0.5, 1e-9);
+  EXPECT_EQ(m(b.metrics("socnav"), "danger_frequency"), 0);
+}
+
+TEST(CrowdNavProfile, TimesOutOneSecondBeforeTheLimit) {
+  // Goal reached on the step that starts at t = 1.0 s.
+  ToolLog b(0.5);
+  b.robot(0.5).robot(1.0).robot(2.0);
+  b.info.goal = {2, 0};
+  b.info.time_limit = 2;  // step() times out once global_time >= 2 - 1
+  MetricValues c = b.metrics("crowdnav");
+  EXPECT_EQ(m(c, "success"), 0);
+  EXPECT_EQ(m(c, "timeout"), 1);
+  EXPECT_EQ(m(c, "total_reward"), 0);
+  b.info.time_limit = 3;
+  c = b.metrics("crowdnav");
+  EXPECT_EQ(m(c, "success"), 1);
+  EXPECT_EQ(m(c, "timeout"), 0);
+  EXPECT_NEAR(m(c, "navigation_time"), 1.5, 1e-12);
+  EXPECT_NEAR(m(c, "total_reward"), std::pow(0.9, 2 * 0.5 * 1.0), 1e-12);
+}
+
+TEST(SocNavBenchProfile, TwoPeopleTouchedWithinOneSecondAreTwoCollisions) {
+  ToolLog b(0.25);
+  for (int i = 0; i < 12; ++i) b.robot(0);
+  b.person([](size_t) { return Vec2(3, 0); }).person([](size_t) { return Vec2(0, 3); });
+  b.info.goal = {5, 0};
+  b.contact(0.5, 0).contact(1.0, 1);  // 0.5 s apart, two people
+  b.contact(1.25, 0);                 // person 0 again, inside its own 1 s window
+  MetricValues s = b.metrics("socnavbench");
+  EXPECT_EQ(m(s, "pedestrian_collisions"), 2);
+  EXPECT_EQ(m(s, "termination_cause_pedestrian_collision"), 0);  // none at the last step
+  EXPECT_EQ(m(s, "termination_cause_timeout"), 1);
+  EXPECT_EQ(m(b.metrics("socnav"), "collisions_person"), 3);  // socnav: no cool-down
+}
+
+TEST(SocNavBenchProfile, ContactIsRecountedEachSecondAndOncePerStep) {
+  // Person 0 overlaps the robot (d_c = 0.4 < 0.55) for 10 steps of 0.25 s: SocNavBench counts
+  // it at 0.25, 1.25 and 2.25 s. Person 1 overlaps only at the first step, together with
+  // person 0: the robot's check returns at the first person, so that step counts once.
+  ToolLog b(0.25);
+  for (int i = 0; i < 10; ++i) b.robot(0);
+  b.person([](size_t) { return Vec2(0.4, 0); });
+  b.person([](size_t i) { return i == 0 ? Vec2(-0.4, 0) : Vec2(-3, 0); });
+  b.info.goal = {5, 0};
+  MetricValues s = b.metrics("socnavbench");
+  EXPECT_EQ(m(s, "pedestrian_collisions"), 3);
+  EXPECT_EQ(m(s, "termination_cause_pedestrian_collision"), 0);  // last count at 2.25 s
+  // Three more steps in contact, to 3.25 s = 1 s after the last count: the final step counts.
+  for (int i = 0; i < 3; ++i) {
+    b.robot(0);
+    b.log.steps.back().people = b.log.steps[b.log.steps.size() - 2].people;
+  }
+  s = b.metrics("socnavbench");
+  EXPECT_EQ(m(s, "pedestrian_collisions"), 4);
+  EXPECT_EQ(m(s, "termination_cause_pedestrian_collision"), 1);
+  EXPECT_EQ(m(s, "termination_cause_timeout"), 0);
+}
+
+TEST(SocNavBenchProfile, ArrivalAfterAPedestrianCollisionIsASuccess) {
+  ToolLog b(0.5);
+  b.robot(0.5).robot(1.0).robot(1.9);
+  b.person([](size_t) { return Vec2(3, 3); });
+  b.info.goal = {2, 0};
+  b.contact(0.5, 0);
+  MetricValues s = b.metrics("socnavbench");
+  EXPECT_EQ(m(s, "success"), 1);  // keep_episode_running: 0.1 m < 0.3 m at 1.5 s
+  EXPECT_EQ(m(s, "pedestrian_collisions"), 1);
+  EXPECT_EQ(m(s, "termination_cause_pedestrian_collision"), 0);
+  EXPECT_EQ(m(s, "termination_cause_timeout"), 0);
+  // A wall contact before arrival still ends it.
+  b.log.events.push_back({1.0, sim::EventKind::kCollisionWall, -1, true});
+  s = b.metrics("socnavbench");
+  EXPECT_EQ(m(s, "success"), 0);
+  EXPECT_EQ(m(s, "termination_cause_obstacle_collision"), 1);
+  // CrowdNav's episode ends at the collision.
+  EXPECT_EQ(m(b.metrics("crowdnav"), "success"), 0);
+}
+
+TEST(SocNavBenchProfile, TimeToCollisionFromFiniteDifferences) {
+  // Robot x = 0.5, 1.0, 1.25 (displacement velocities 1, 1, 0.5 m/s); person x = 4, 3.5, 3
+  // (-1 m/s by differences, logged velocity 0, which SocNavBench never reads).
+  // Step 0: person velocity 0 (first sample), robot velocity index -1 = 0.5: 3.2 / 0.5 = 6.4.
+  // Step 1: robot 1 (lagged), person -1: (2.5 - 0.3) / 2 = 1.1.
+  // Step 2: robot 1 (lagged; 0.5 unlagged), person -1: (1.75 - 0.3) / 2 = 0.725.
+  ToolLog b(0.5);
+  b.robot(0.5).robot(1.0).robot(1.25);
+  b.person([](size_t i) { return Vec2(4.0 - 0.5 * static_cast<double>(i), 0); });
+  b.info.goal = {5, 0};
+  MetricValues s = b.metrics("socnavbench");
+  EXPECT_NEAR(m(s, "time_to_collision_min"), 0.725, 1e-12);
+  EXPECT_NEAR(m(s, "path_length_ratio"), (1.25 + 1e-5) / 5, 1e-12);
+}
+
+}  // namespace
+}  // namespace socnav::eval
