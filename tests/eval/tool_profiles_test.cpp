@@ -196,5 +196,18 @@ TEST(SocNavBenchProfile, TimeToCollisionFromFiniteDifferences) {
   EXPECT_NEAR(m(s, "path_length_ratio"), (1.25 + 1e-5) / 5, 1e-12);
 }
 
+TEST(SocNavBenchProfile, PathIrregularityAsCodedMeasuresAgainstThePositionVector) {
+  // Samples (1, 0) and (1, 1), heading 0, goal (1, 2) not reached: the shipped formula takes
+  // the angle between g - x and x: pi/2 and pi/4; the intent (ray to the goal vs heading) is
+  // pi/2 at both.
+  ToolLog b(0.5);
+  b.robot(1, 1);
+  b.info.start = {1, 0};
+  b.info.goal = {1, 2};
+  MetricValues s = b.metrics("socnavbench");
+  EXPECT_NEAR(m(s, "path_irregularity_as_coded"), (M_PI / 2 + M_PI / 4) / 2, 1e-9);
+  EXPECT_NEAR(m(s, "path_irregularity"), M_PI / 2, 1e-12);
+}
+
 }  // namespace
 }  // namespace socnav::eval
