@@ -25,6 +25,12 @@ foreach(dir ${test_dirs})
   set_tests_properties(test_${area} PROPERTIES TIMEOUT 1200)
 endforeach()
 
+# socnav slurm on a real single-node Slurm (slurm-wlm + munge, started under a temp folder; needs
+# root and scripts/install-deps). A script, not a gtest: it drives daemons and the CLI only.
+add_test(NAME test_slurm COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm/slurm_test.sh
+         $<TARGET_FILE:socnav>)
+set_tests_properties(test_slurm PROPERTIES TIMEOUT 300)
+
 if(SOCNAV_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
