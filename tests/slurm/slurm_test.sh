@@ -33,6 +33,11 @@ cleanup() {
   local i
   for ((i = ${#pids[@]} - 1; i >= 0; i--)); do kill "${pids[i]}" 2>/dev/null || true; done
   for ((i = ${#pids[@]} - 1; i >= 0; i--)); do wait "${pids[i]}" 2>/dev/null || true; done
+  # A finished job's slurmstepd outlives slurmd by a moment: let it go before removing its files.
+  for _ in $(seq 25); do
+    grep -qx slurmstepd /proc/[0-9]*/comm 2>/dev/null || break
+    sleep 0.2
+  done
   rm -rf "$tmp"
   exit $rc
 }
