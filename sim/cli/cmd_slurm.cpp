@@ -350,19 +350,6 @@ int run(SlurmArgs a) {
   p.logs = (fs::path(p.slurm) / "logs").string();
   if (!a.model_dir.empty()) a.model_dir = absolute(a.model_dir);
 
-  // What is done: every shard judged from its own results database.
-  const fs::path out(p.out);
-  std::vector<int> todo;
-  long stored = 0, failed = 0;
-  for (int k = 0; k < a.tasks; ++k) {
-    std::map<std::string, std::string> meta;
-    ShardState s = shard_state(suite, k, a.tasks, out, &meta);
-    if (s.exists)
-      check_resumable(meta, a, (shard_dir(out, k) / sim::kResultsFile).string());
-    stored += s.stored;
-    failed += s.failed;
-    if (!s.complete()) todo.push_back(k);
-  }
   // Shards of this folder still queued or running must not be submitted twice.
   std::vector<Submission> earlier = read_jobs(p.slurm);
   if (a.submit) {
@@ -375,6 +362,19 @@ int run(SlurmArgs a) {
         throw UsageError("job " + j.id + " (" + j.kind + ") of an earlier submission for " +
                          p.out + " is still queued or running: wait for it (socnav slurm status " +
                          quote(p.out) + ") or scancel " + j.id);
+  }
+  // What is done: every shard judged from its own results database.
+  const fs::path out(p.out);
+  std::vector<int> todo;
+  long stored = 0, failed = 0;
+  for (int k = 0; k < a.tasks; ++k) {
+    std::map<std::string, std::string> meta;
+    ShardState s = shard_state(suite, k, a.tasks, out, &meta);
+    if (s.exists)
+      check_resumable(meta, a, (shard_dir(out, k) / sim::kResultsFile).string());
+    stored += s.stored;
+    failed += s.failed;
+    if (!s.complete()) todo.push_back(k);
   }
 
   fs::create_directories(p.logs);
@@ -480,13 +480,24 @@ int status(const std::string& dir) {
   long complete = 0;
   std::printf("shards:\n");
   for (int k = 0; k < n; ++k) {
-    ShardState s = shard_state(suite, k, n, out);
+    ShardState s;
+    try {
+      s = shard_state(suite, k, n, out);
+    } catch (const std::exception& e) {  // e.g. a running shard's WAL seen from another host
+      std::printf("  %d  unreadable: %s\n", k, e.what());
+      continue;
+    }
     if (s.complete()) ++complete;
     std::printf("  %d  %ld/%ld episodes%s  %s\n", k, s.stored, s.expected,
                 s.failed ? (" (" + std::to_string(s.failed) + " failed)").c_str() : "",
                 s.complete() ? "complete" : s.exists ? "incomplete" : "not started");
   }
-  long merged = merged_episodes(out);
+  long merged = -1;
+  try {
+    merged = merged_episodes(out);
+  } catch (const std::exception& e) {
+    std::printf("merged results unreadable: %s\n", e.what());
+  }
   std::printf("%ld/%d shards complete; merged: %s\n", complete, n,
               merged < 0 ? "not yet"
                          : (std::to_string(merged) + "/" + std::to_string(suite.episodes.size()) +
