@@ -19,38 +19,22 @@ MetricProfile socnav_profile() {
 MetricProfile hunav_profile() {
   MetricProfile p;
   p.name = "hunav";
-  p.description = "HuNavSim hunav_evaluator (hunav_metrics.py): names, d_c - r_r distances, "
-                  "per-step sums";
-  p.outputs = {
-      {"time_to_reach_goal", "hunav.time_to_reach_goal"},
-      {"path_length", "path_length"},
-      {"cumulative_heading_changes", "heading_change"},
-      {"avg_distance_to_closest_person", "hunav.avg_distance_to_closest_person"},
-      {"minimum_distance_to_people", "hunav.minimum_distance_to_people"},
-      {"maximum_distance_to_people", "hunav.maximum_distance_to_people"},
-      {"intimate_space_intrusions", "hunav.intimate_space_intrusions"},
-      {"personal_space_intrusions", "hunav.personal_space_intrusions"},
-      {"social_space_intrusions", "hunav.social_space_intrusions"},
-      {"group_intimate_space_intrusions", "hunav.group_intimate_space_intrusions"},
-      {"group_personal_space_intrusions", "hunav.group_personal_space_intrusions"},
-      {"group_social_space_intrusions", "hunav.group_social_space_intrusions"},
-      {"completed", "hunav.completed"},
-      {"minimum_distance_to_target", "min_distance_to_goal"},
-      {"final_distance_to_target", "final_distance_to_goal"},
-      {"robot_on_person_collision", "hunav.robot_on_person_collision"},
-      {"person_on_robot_collision", "hunav.person_on_robot_collision"},
-      {"time_not_moving", "hunav.time_not_moving"},
-      {"avg_robot_linear_speed", "hunav.avg_robot_linear_speed"},
-      {"avg_robot_angular_speed", "hunav.avg_robot_angular_speed"},
-      {"avg_acceleration", "hunav.avg_acceleration"},
-      {"avg_overacceleration", "hunav.avg_overacceleration"},
-      {"avg_pedestrian_velocity", "pedestrian_speed_avg"},
-      {"social_force_on_agents", "hunav.social_force_on_agents"},
-      {"social_force_on_robot", "hunav.social_force_on_robot"},
-      {"social_work", "hunav.social_work"},
-      {"obstacle_force_on_robot", "hunav.obstacle_force_on_robot"},
-      {"obstacle_force_on_agents", "hunav.obstacle_force_on_agents"},
-  };
+  p.description = "HuNavSim hunav_evaluator (hunav_metrics.py, sfm.py; humble afa9743): its "
+                  "names, one sample per logged step, the evaluator's 0.2 m goal radius";
+  p.params.goal_radius = 0.2;  // hunav_evaluator_node.py sets it on the robot's goal
+  for (const char* name :
+       {"time_to_reach_goal", "path_length", "cumulative_heading_changes",
+        "avg_distance_to_closest_person", "minimum_distance_to_people",
+        "maximum_distance_to_people", "intimate_space_intrusions", "personal_space_intrusions",
+        "social_space_intrusions", "group_intimate_space_intrusions",
+        "group_personal_space_intrusions", "group_social_space_intrusions", "completed",
+        "minimum_distance_to_target", "final_distance_to_target", "robot_on_person_collision",
+        "person_on_robot_collision", "time_not_moving", "avg_robot_linear_speed",
+        "avg_robot_angular_speed", "avg_acceleration", "avg_overacceleration",
+        "avg_pedestrian_velocity", "avg_closest_pedestrian_velocity", "social_force_on_agents",
+        "social_force_on_robot", "social_work", "obstacle_force_on_robot",
+        "obstacle_force_on_agents"})
+    p.outputs.push_back({name, std::string("hunav.") + name});
   return p;
 }
 

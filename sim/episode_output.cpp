@@ -2,6 +2,7 @@
 
 #include <box2d/b2_common.h>
 
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -11,12 +12,13 @@
 namespace socnav::sim {
 namespace {
 
+// The shortest text that reads back as the same double (std::to_chars), so an outside evaluator
+// recomputes every metric from the file exactly; negative zero is written as 0.
 void append_number(std::string& out, double v) {
   char buf[32];
-  std::snprintf(buf, sizeof buf, "%.6f", v);
-  // "-0.000000" and "0.000000" must not differ by platform rounding: normalise negative zero.
-  if (std::string(buf) == "-0.000000") std::snprintf(buf, sizeof buf, "0.000000");
-  out += buf;
+  if (v == 0) v = 0;  // -0.0 -> 0.0
+  auto [end, ec] = std::to_chars(buf, buf + sizeof buf, v);
+  out.append(buf, ec == std::errc() ? end : buf);
 }
 
 }  // namespace
@@ -56,6 +58,18 @@ nlohmann::json episode_summary(const scenarios::Scenario& scenario, const RunOpt
   j["metrics"] = metrics_json(metrics);
   j["steps"] = result.log.steps.size();
   j["physics_dt"] = scenario.physics_dt;
+  j["time_limit"] = scenario.time_limit;
+  // What an outside evaluator needs besides trajectory.csv (docs/metrics.md, "Trajectories").
+  const auto& r = scenario.robot;
+  j["robot"] = {{"radius", r.radius},
+                {"start", {r.start.x, r.start.y, r.start.theta}},
+                {"goal", {r.goal.x(), r.goal.y()}},
+                {"goal_radius", r.goal_radius},
+                {"max_speed", r.max_speed}};
+  nlohmann::json walls = nlohmann::json::array();
+  for (const auto& seg : scenario.map.collision_segments())
+    walls.push_back({seg.a.x(), seg.a.y(), seg.b.x(), seg.b.y()});
+  j["walls"] = walls;
   nlohmann::json events = nlohmann::json::array();
   for (const auto& e : result.log.events) {
     nlohmann::json ev = {{"t", e.t}, {"kind", to_string(e.kind)}};
@@ -101,7 +115,7 @@ std::string trajectory_csv(const EpisodeLog& log) {
   size_t n = log.steps.empty() ? 0 : log.steps.front().people.size();
   for (size_t k = 0; k < n; ++k) {
     std::string p = "p" + std::to_string(k);
-    out += "," + p + "_x," + p + "_y," + p + "_vx," + p + "_vy";
+    for (const char* column : kPersonColumns) out += "," + p + "_" + column;
   }
   out += "\n";
   for (const auto& s : log.steps) {
@@ -110,8 +124,11 @@ std::string trajectory_csv(const EpisodeLog& log) {
       out += ",";
       append_number(out, v);
     }
-    for (const auto& p : s.people) {
-      for (double v : {p.position.x(), p.position.y(), p.velocity.x(), p.velocity.y()}) {
+    for (size_t k = 0; k < s.people.size(); ++k) {
+      const auto& p = s.people[k];
+      double radius = k < log.attributes.size() ? log.attributes[k].radius : 0;
+      for (double v : {p.position.x(), p.position.y(), p.velocity.x(), p.velocity.y(), p.heading,
+                       radius, static_cast<double>(p.group), p.active ? 1.0 : 0.0}) {
         out += ",";
         append_number(out, v);
       }

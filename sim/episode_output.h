@@ -20,6 +20,11 @@ nlohmann::json episode_summary(const scenarios::Scenario& scenario, const RunOpt
 // Adds wall-clock timings and versions: what a human reads, not what tests hash.
 nlohmann::json with_timings(nlohmann::json summary, const EpisodeResult& result);
 
+// One row per logged step: t, robot_x, robot_y, robot_theta, robot_v, robot_w, then for each
+// person k the columns p<k>_<column> below (group -1: alone; active 0: not in the scene yet or
+// any more). Numbers are the shortest text that reads back as the same double.
+inline constexpr const char* kPersonColumns[] = {"x",       "y",      "vx",    "vy",
+                                                 "heading", "radius", "group", "active"};
 std::string trajectory_csv(const EpisodeLog& log);
 
 // Writes text to path atomically (temp file + rename): a crash never leaves half a file.

@@ -47,6 +47,18 @@ void append_number(std::string& out, double v) {
   out += buf;
 }
 
+// "[a,b,...]" with append_number's rounding.
+void append_numbers(std::string& out, std::initializer_list<double> values) {
+  out += "[";
+  bool first = true;
+  for (double v : values) {
+    if (!first) out += ",";
+    first = false;
+    append_number(out, v);
+  }
+  out += "]";
+}
+
 // Everything episodes of one (scenario file, variation) share: the materialised scenario, its
 // shortest path (l*, computed once by whichever worker needs it first) and its map JSON.
 struct ScenarioEntry {
@@ -119,7 +131,7 @@ eval::EpisodeRecord run_job(const Job& job, const SweepOptions& o, double prep_s
     r.steps = static_cast<long>(result.log.steps.size());
     r.sim_time = result.log.steps.empty() ? 0.0 : result.log.steps.back().t;
     long every = std::max(1L, std::lround(o.trajectory_dt / scenario.physics_dt));
-    r.trajectory = trajectory_json(result.log, scenario.robot.start, scenario.robot.radius, every);
+    r.trajectory = trajectory_json(result.log, scenario.robot, every);
   } catch (const std::exception& e) {
     r.status = "failed";
     r.error = e.what();
@@ -162,8 +174,10 @@ void validate(const SweepOptions& o) {
 
 }  // namespace
 
-std::string trajectory_json(const EpisodeLog& log, const Pose2& start, double robot_radius,
-                            long every) {
+std::string trajectory_json(const EpisodeLog& log, const scenarios::RobotSpec& robot, long every) {
+  const Pose2& start = robot.start;
+  const Vec2& goal = robot.goal;
+  double robot_radius = robot.radius, goal_radius = robot.goal_radius;
   std::vector<size_t> picks;
   for (size_t i = 0; i < log.steps.size(); i += static_cast<size_t>(every)) picks.push_back(i);
   if (!log.steps.empty() && picks.back() != log.steps.size() - 1)
@@ -172,6 +186,10 @@ std::string trajectory_json(const EpisodeLog& log, const Pose2& start, double ro
   append_number(out, log.dt * static_cast<double>(every));
   out += ",\"robot_radius\":";
   append_number(out, robot_radius);
+  out += ",\"goal\":";
+  append_numbers(out, {goal.x(), goal.y()});
+  out += ",\"goal_radius\":";
+  append_number(out, goal_radius);
   out += ",\"start\":[";
   append_number(out, start.x);
   out += ",";
@@ -185,14 +203,9 @@ std::string trajectory_json(const EpisodeLog& log, const Pose2& start, double ro
   }
   out += "],\"robot\":[";
   for (size_t j = 0; j < picks.size(); ++j) {
-    const auto& p = log.steps[picks[j]].robot.pose;
-    out += j ? ",[" : "[";
-    append_number(out, p.x);
-    out += ",";
-    append_number(out, p.y);
-    out += ",";
-    append_number(out, p.theta);
-    out += "]";
+    const auto& r = log.steps[picks[j]].robot;
+    out += j ? "," : "";
+    append_numbers(out, {r.pose.x, r.pose.y, r.pose.theta, r.v, r.w});
   }
   out += "],\"people_radius\":[";
   for (size_t k = 0; k < log.attributes.size(); ++k) {
@@ -210,11 +223,9 @@ std::string trajectory_json(const EpisodeLog& log, const Pose2& start, double ro
         out += "null";
         continue;
       }
-      out += "[";
-      append_number(out, people[k].position.x());
-      out += ",";
-      append_number(out, people[k].position.y());
-      out += "]";
+      const auto& p = people[k];
+      append_numbers(out, {p.position.x(), p.position.y(), p.velocity.x(), p.velocity.y(),
+                           p.heading, static_cast<double>(p.group)});
     }
     out += "]";
   }

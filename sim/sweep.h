@@ -59,10 +59,12 @@ SweepSummary run_sweep(const scenarios::Suite& suite, const SweepOptions& option
 // Rewrites DIR/results.csv from the database (also used by merge).
 std::string write_results_csv(const std::string& db_path, const std::string& csv_path);
 
-// Decimated paths of an episode as JSON: {"dt", "robot_radius", "robot": [[x, y, theta]...],
-// "people_radius": [...], "people": [[[x, y] | null, ...], ...]} at every `every`-th step.
-std::string trajectory_json(const EpisodeLog& log, const Pose2& start, double robot_radius,
-                            long every);
+// Decimated paths of an episode as JSON, mm resolution (for report plots and approximate
+// rescoring; trajectory.csv is the exact one): {"dt", "robot_radius", "goal": [x, y],
+// "goal_radius", "start": [x, y, theta], "t": [...], "robot": [[x, y, theta, v, w]...],
+// "people_radius": [...], "people": [[[x, y, vx, vy, heading, group] | null, ...], ...]}
+// at every `every`-th step (and the last); null while a person is not in the scene.
+std::string trajectory_json(const EpisodeLog& log, const scenarios::RobotSpec& robot, long every);
 // The scenario's static map, start and goal as JSON (for trajectory plots).
 std::string map_json(const scenarios::Scenario& scenario);
 

@@ -7,58 +7,14 @@
 #include "eval/metric_context.h"
 #include "eval/metrics.h"
 #include "eval/sfm_forces.h"
+#include "log_builder.h"
 
 namespace socnav::eval {
 namespace {
 
 using sim::Vec2;
-
-// A log built by hand: robot samples (x, y, theta, v, w) at t = dt, 2dt, ... plus people.
-struct LogBuilder {
-  sim::EpisodeLog log;
-  EpisodeInfo info;
-  explicit LogBuilder(double dt) { log.dt = dt; }
-  LogBuilder& robot(double x, double y, double theta = 0, double v = 0, double w = 0) {
-    sim::StepRecord s;
-    s.t = static_cast<double>(log.steps.size() + 1) * log.dt;
-    s.robot.pose = {x, y, theta};
-    s.robot.v = v;
-    s.robot.w = w;
-    log.steps.push_back(s);
-    return *this;
-  }
-  // Adds person k (same state at every step so far) to every step.
-  LogBuilder& person(Vec2 p, Vec2 v = {0, 0}, double heading = 0, int group = -1,
-                     double radius = 0.25) {
-    for (auto& s : log.steps) {
-      sim::PersonState ps;
-      ps.id = static_cast<int>(s.people.size());
-      ps.position = p;
-      ps.velocity = v;
-      ps.heading = heading;
-      ps.group = group;
-      s.people.push_back(ps);
-    }
-    sim::PersonAttributes a;
-    a.radius = radius;
-    log.attributes.push_back(a);
-    return *this;
-  }
-  LogBuilder& event(double t, sim::EventKind kind, int other = -1, bool fault = false) {
-    log.events.push_back({t, kind, other, fault});
-    return *this;
-  }
-  MetricValues metrics(const std::string& profile = kDefaultProfile) {
-    return compute_metrics(log, info, profile);
-  }
-};
-
-double m(const MetricValues& v, const std::string& name) {
-  for (const auto& [n, x] : v)
-    if (n == name) return x;
-  ADD_FAILURE() << "no metric " << name;
-  return 0;
-}
+using test_logs::LogBuilder;
+using test_logs::m;
 
 // Straight run along x at 1 m/s to the goal at (1, 0): dt 0.1, 10 steps.
 LogBuilder straight_run() {
@@ -240,12 +196,12 @@ TEST(Metrics, ProxemicsOfAPass) {
   for (int i = 1; i <= 8; ++i) mean += std::hypot(0.5 * i - 2, 1.2) - 0.55;
   EXPECT_NEAR(m(v, "avg_distance_to_closest_person"), mean / 8, 1e-12);
   EXPECT_NEAR(m(v, "pedestrian_speed_avg"), 0.0, 1e-12);
-  // HuNavSim measures to the person's centre: d_c - r_r; min 0.9 m.
+  // HuNavSim measures surfaces too (d_s clamped at 0) and samples the same steps here.
   MetricValues h = passing().metrics("hunav");
-  EXPECT_NEAR(m(h, "minimum_distance_to_people"), 0.9, 1e-9);
-  // d_c - r_r per step: 1.62, 1.26, 1.0, 0.9, 1.0, 1.26, 1.62, 2.03: personal 3 of 8.
-  EXPECT_NEAR(m(h, "personal_space_intrusions"), 37.5, 1e-9);
-  EXPECT_TRUE(std::isnan(m(h, "group_intimate_space_intrusions")));  // no groups
+  EXPECT_NEAR(m(h, "minimum_distance_to_people"), 0.65, 1e-9);
+  EXPECT_NEAR(m(h, "maximum_distance_to_people"), std::hypot(2.0, 1.2) - 0.3, 1e-9);  // d_c - r_r
+  EXPECT_NEAR(m(h, "personal_space_intrusions"), 62.5, 1e-9);
+  EXPECT_EQ(m(h, "group_intimate_space_intrusions"), 0.0);  // no groups: HuNavSim's 0
   // The person faces the robot's path: the robot is in view from the first step (no surprise),
   // and inside the +-5 degree gaze cone only when straight below the person (x = 2).
   EXPECT_EQ(m(v, "surprise_events"), 0);
@@ -338,7 +294,8 @@ TEST(Metrics, FailureToProgressAndStillWindows) {
   EXPECT_EQ(m(v, "failure_to_progress"), 2);  // two whole 5 s windows
   EXPECT_NEAR(m(v, "stalled_time"), 10.0, 1e-12);
   EXPECT_NEAR(m(b.metrics("sean"), "time_not_moving"), 10.0, 1e-12);
-  EXPECT_NEAR(m(b.metrics("hunav"), "time_not_moving"), 10.0, 1e-12);
+  // HuNavSim: 20 still samples x (total time 9.5 s / 20 samples).
+  EXPECT_NEAR(m(b.metrics("hunav"), "time_not_moving"), 9.5, 1e-12);
 }
 
 TEST(Metrics, GroupSpaceIntrusion) {
@@ -364,7 +321,11 @@ TEST(Metrics, SocialForceMatchesHuNavSimFormula) {
   b.person({1, 0});
   b.info.goal = {0, 5};
   EXPECT_NEAR(m(b.metrics(), "social_force_on_people"), 0.1 * 2.1 * std::exp(-1 / 0.35), 1e-12);
-  EXPECT_NEAR(m(b.metrics("hunav"), "social_force_on_agents"), 2.1 * std::exp(-1 / 0.35), 1e-12);
+  // sfm.py's swapped atan2 makes theta = -pi/2 here instead of 0: both terms shrink.
+  double hunav = 2.1 * std::exp(-1 / 0.35) *
+                 std::hypot(std::exp(-std::pow(3 * 0.35 * M_PI / 2, 2)),
+                            std::exp(-std::pow(2 * 0.35 * M_PI / 2, 2)));
+  EXPECT_NEAR(m(b.metrics("hunav"), "social_force_on_agents"), hunav, 1e-12);
   EXPECT_NEAR(m(b.metrics(), "obstacle_force_on_robot"), 0.0, 1e-12);  // no map: no walls
 }
 
@@ -428,7 +389,8 @@ TEST(Metrics, SocialForcesWorkAndObstacleForce) {
   map.walls.push_back({{{-5, 1}, {5, 1}}});
   b.info.map = &map;
   EXPECT_NEAR(m(b.metrics(), "obstacle_force_on_robot"), 0.1 * 10 * std::exp(-3.5), 1e-12);
-  EXPECT_NEAR(m(b.metrics("hunav"), "obstacle_force_on_robot"), 10 * std::exp(-3.5), 1e-12);
+  // HuNavSim accumulates it in float32.
+  EXPECT_NEAR(m(b.metrics("hunav"), "obstacle_force_on_robot"), 10 * std::exp(-3.5), 1e-7);
 }
 
 TEST(Metrics, PedestrianSpeedsAndCentreCompliance) {
@@ -484,8 +446,8 @@ TEST(Metrics, HunavContactsAndSocnavbenchTimeToCollision) {
   MetricValues h = b.metrics("hunav");
   EXPECT_EQ(m(h, "robot_on_person_collision"), 1);
   EXPECT_EQ(m(h, "person_on_robot_collision"), 0);
-  EXPECT_NEAR(m(h, "minimum_distance_to_people"), 0.2, 1e-12);      // d_c - r_r
-  EXPECT_NEAR(m(h, "avg_distance_to_closest_person"), -0.05, 1e-12);  // d_s, not clamped
+  EXPECT_EQ(m(h, "minimum_distance_to_people"), 0.0);      // d_s = -0.05, clamped
+  EXPECT_EQ(m(h, "avg_distance_to_closest_person"), 0.0);
   // (d_c - r_r) / closing speed along the joining line = 0.2 / 1.
   EXPECT_NEAR(m(b.metrics("socnavbench"), "time_to_collision_min"), 0.2, 1e-12);
 }

@@ -62,7 +62,7 @@ TEST(Foundation, GoldenTrajectoryHash) {
   std::string csv = run_csv("goal-straight", 0);
   std::printf("frontal_approach goal-straight seed 0: %zu bytes, hash %016llx\n", csv.size(),
               static_cast<unsigned long long>(fnv1a(csv)));
-  EXPECT_EQ(fnv1a(csv), 0x6c8ea07a578f1ba9ULL) << "update the golden hash if the change is intended";
+  EXPECT_EQ(fnv1a(csv), 0x449516b9d69408cbULL) << "update the golden hash if the change is intended";
 }
 
 TEST(Scenario, MalformedYamlNamesFileLineColumn) {
