@@ -4,8 +4,9 @@
 # slurmd on free non-default ports), submits a small suite as a 3-task array plus the merge job,
 # and checks the merged results equal the unsharded sweep byte for byte (results.csv and every
 # deterministic column of results.sqlite). Then a deleted shard and a half-deleted one are
-# resubmitted alone, and the merge again equals the unsharded sweep. Every daemon is stopped at
-# the end, on failure too. Needs root and `scripts/install-deps`; fails (never skips) without.
+# resubmitted alone (through a user-edited sweep.sbatch, which the rerun keeps), and the merge
+# again equals the unsharded sweep; another --tasks for the folder is refused. Every daemon is
+# stopped at the end, on failure too. Needs root and `scripts/install-deps`; fails (never skips) without.
 # Usage: slurm_test.sh PATH/TO/socnav
 set -euo pipefail
 
@@ -225,10 +226,21 @@ sqlite3 "$tmp/run/shards/2/results.sqlite" \
 "$socnav" slurm status "$tmp/run" | tee "$tmp/status2.out"
 grep -q "^  1  0/3 episodes  not started" "$tmp/status2.out" || fail "status misses shard 1's loss"
 grep -q "^  2  1/2 episodes  incomplete" "$tmp/status2.out" || fail "status misses shard 2's loss"
+# Another split of the same folder is refused (exit 2, one line).
+set +e
+"$socnav" slurm "$suite" --out "$tmp/run" --tasks 2 "${opts[@]}" >"$tmp/bad2.out" 2>&1
+rc=$?
+set -e
+[ $rc -eq 2 ] && grep -q "^socnav: error: .*holds shard 0/3 but --tasks 2" "$tmp/bad2.out" ||
+  fail "--tasks 2 on a 3-shard folder gave rc $rc: $(cat "$tmp/bad2.out")"
+# An edited script survives the rerun and is the one that runs.
+sed -i 's|^set -euo pipefail$|set -euo pipefail\necho "edited by the user"|' "$tmp/run/slurm/sweep.sbatch"
 "$socnav" slurm "$suite" --out "$tmp/run" --tasks 3 --cpus 1 --time 5 "${opts[@]}" --submit \
-  | tee "$tmp/submit3.out"
+  2>"$tmp/submit3.err" | tee "$tmp/submit3.out"
+grep -q "sweep.sbatch differs .* kept" "$tmp/submit3.err" || fail "no note on the edited script"
 grep -q "submitted array job [0-9]* (shards 1,2)" "$tmp/submit3.out" ||
   fail "the rerun did not submit exactly shards 1 and 2"
 wait_for 90 "the resubmitted jobs" queue_empty
 same_as_whole "resubmitted shards 1,2"
+grep -q "edited by the user" "$tmp"/run/slurm/logs/sweep-*_1.out || fail "the edited script did not run"
 echo "test_slurm: PASS after $(elapsed)"
