@@ -7,6 +7,7 @@
 // See docs/cluster.md.
 #include <sys/wait.h>
 
+#include <cctype>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -59,7 +60,9 @@ std::string quote(const std::string& s) {
   return q + "'";
 }
 
-std::string absolute(const std::string& p) { return fs::weakly_canonical(fs::absolute(p)).string(); }
+std::string absolute(const std::string& p) {
+  return fs::weakly_canonical(fs::absolute(p)).string();
+}
 
 std::string read_text(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);
@@ -217,7 +220,8 @@ std::string sbatch_lines(const SlurmArgs& a) {
 
 std::string job_name(const std::string& suite_name) {
   std::string n;
-  for (char c : suite_name) n += (std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_') ? c : '_';
+  for (char c : suite_name)
+    n += (std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_') ? c : '_';
   return n;
 }
 
@@ -237,49 +241,75 @@ std::string sweep_script(const SlurmArgs& a, const Paths& p, const std::string& 
   if (!a.endpoint.empty()) extra += " --endpoint " + quote(a.endpoint);
   if (!a.api_model.empty()) extra += " --api-model " + quote(a.api_model);
   return "#!/bin/bash\n"
-         "# The sweep of suite " + suite_name + " as a Slurm array job, written by `socnav slurm`"
+         "# The sweep of suite " +
+         suite_name +
+         " as a Slurm array job, written by `socnav slurm`"
          " (edit freely:\n"
-         "# a rerun of `socnav slurm` keeps an edited script). Array task K runs shard K of " + n +
+         "# a rerun of `socnav slurm` keeps an edited script). Array task K runs shard K of " +
+         n +
          " into\n"
          "# OUT/shards/K; --resume makes a resubmitted task continue a killed shard. `socnav "
          "slurm\n"
          "# --submit` passes --array with only the shards still to run, overriding the line "
          "below.\n"
-         "#SBATCH --job-name=socnav-" + job_name(suite_name) + "\n"
-         "#SBATCH --array=0-" + std::to_string(a.tasks - 1) + "\n"
-         "#SBATCH --cpus-per-task=" + std::to_string(a.cpus) + "\n" +
-         sbatch_lines(a) +
-         "#SBATCH --output=" + p.logs + "/sweep-%A_%a.out\n"
+         "#SBATCH --job-name=socnav-" +
+         job_name(suite_name) +
+         "\n"
+         "#SBATCH --array=0-" +
+         std::to_string(a.tasks - 1) +
+         "\n"
+         "#SBATCH --cpus-per-task=" +
+         std::to_string(a.cpus) + "\n" + sbatch_lines(a) + "#SBATCH --output=" + p.logs +
+         "/sweep-%A_%a.out\n"
          "set -euo pipefail\n"
-         "SOCNAV=" + quote(p.socnav) + "\n"
-         "SUITE=" + quote(p.suite) + "\n"
-         "OUT=" + quote(p.out) + "\n"
-         "TASKS=" + n + "\n"
+         "SOCNAV=" +
+         quote(p.socnav) +
+         "\n"
+         "SUITE=" +
+         quote(p.suite) +
+         "\n"
+         "OUT=" +
+         quote(p.out) +
+         "\n"
+         "TASKS=" +
+         n +
+         "\n"
          "K=${SLURM_ARRAY_TASK_ID:?submit this script with sbatch --array}\n"
          "exec \"$SOCNAV\" sweep \"$SUITE\" --shard \"$K/$TASKS\" --out \"$OUT/shards/$K\" "
          "--resume \\\n"
-         "  -j \"${SLURM_CPUS_PER_TASK:-1}\"" + extra + "\n";
+         "  -j \"${SLURM_CPUS_PER_TASK:-1}\"" +
+         extra + "\n";
 }
 
 std::string merge_script(const SlurmArgs& a, const Paths& p, const std::string& suite_name) {
   return "#!/bin/bash\n"
-         "# Merges the " + std::to_string(a.tasks) + " shards of suite " + suite_name +
+         "# Merges the " +
+         std::to_string(a.tasks) + " shards of suite " + suite_name +
          " into OUT/results.sqlite and OUT/results.csv and\n"
          "# writes OUT/report.html. Written by `socnav slurm` (edit freely), which submits it "
          "with\n"
          "# --dependency=afterok:<the array job>, so it runs once every shard has succeeded.\n"
-         "#SBATCH --job-name=socnav-merge-" + job_name(suite_name) + "\n"
+         "#SBATCH --job-name=socnav-merge-" +
+         job_name(suite_name) +
+         "\n"
          "#SBATCH --cpus-per-task=1\n" +
          sbatch_lines(a) +
          "#SBATCH --kill-on-invalid-dep=yes\n"
-         "#SBATCH --output=" + p.logs + "/merge-%j.out\n"
+         "#SBATCH --output=" +
+         p.logs +
+         "/merge-%j.out\n"
          "set -euo pipefail\n"
-         "SOCNAV=" + quote(p.socnav) + "\n"
-         "OUT=" + quote(p.out) + "\n"
+         "SOCNAV=" +
+         quote(p.socnav) +
+         "\n"
+         "OUT=" +
+         quote(p.out) +
+         "\n"
          "# socnav merge refuses an existing output: a rerun replaces the previous merge.\n"
          "rm -f \"$OUT/results.sqlite\" \"$OUT/results.sqlite-wal\" \"$OUT/results.sqlite-shm\" "
          "\"$OUT/results.csv\"\n"
-         "\"$SOCNAV\" merge --out \"$OUT\" \"$OUT\"/shards/{0.." + std::to_string(a.tasks - 1) +
+         "\"$SOCNAV\" merge --out \"$OUT\" \"$OUT\"/shards/{0.." +
+         std::to_string(a.tasks - 1) +
          "}\n"
          "\"$SOCNAV\" report \"$OUT\" -o \"$OUT/report.html\"\n";
 }
@@ -288,8 +318,10 @@ std::string merge_script(const SlurmArgs& a, const Paths& p, const std::string& 
 void write_script(const fs::path& path, const std::string& text) {
   if (fs::exists(path)) {
     if (read_text(path) == text) return;
-    std::fprintf(stderr, "socnav: note: %s differs from what socnav slurm writes: kept as it is "
-                 "(delete it to get the generated one)\n", path.c_str());
+    std::fprintf(stderr,
+                 "socnav: note: %s differs from what socnav slurm writes: kept as it is "
+                 "(delete it to get the generated one)\n",
+                 path.c_str());
     return;
   }
   write_text(path, text, true);
@@ -313,10 +345,12 @@ void validate(const SlurmArgs& a) {
 // resumed task would stop at `cannot resume`: say so here instead.
 void check_resumable(const std::map<std::string, std::string>& meta, const SlurmArgs& a,
                      const std::string& db) {
-  const std::map<std::string, std::string> want = {
-      {"metrics_profile", a.metrics_profile}, {"max_time", std::to_string(a.max_time)},
-      {"planner", a.planner},                 {"model", a.model_dir},
-      {"endpoint", a.endpoint},               {"api_model", a.api_model}};
+  const std::map<std::string, std::string> want = {{"metrics_profile", a.metrics_profile},
+                                                   {"max_time", std::to_string(a.max_time)},
+                                                   {"planner", a.planner},
+                                                   {"model", a.model_dir},
+                                                   {"endpoint", a.endpoint},
+                                                   {"api_model", a.api_model}};
   for (const auto& [k, v] : want) {
     const std::string have = meta.count(k) ? meta.at(k) : "";
     if (have != v)
@@ -354,13 +388,14 @@ int run(SlurmArgs a) {
   std::vector<Submission> earlier = read_jobs(p.slurm);
   if (a.submit) {
     if (!on_path("sbatch") || !on_path("squeue"))
-      throw UsageError("--submit needs Slurm's sbatch and squeue on PATH (without --submit, "
-                       "socnav slurm only writes the job scripts)");
+      throw UsageError(
+          "--submit needs Slurm's sbatch and squeue on PATH (without --submit, "
+          "socnav slurm only writes the job scripts)");
     std::set<std::string> active = active_job_ids();
     for (const auto& j : earlier)
       if (active.count(j.id))
-        throw UsageError("job " + j.id + " (" + j.kind + ") of an earlier submission for " +
-                         p.out + " is still queued or running: wait for it (socnav slurm status " +
+        throw UsageError("job " + j.id + " (" + j.kind + ") of an earlier submission for " + p.out +
+                         " is still queued or running: wait for it (socnav slurm status " +
                          quote(p.out) + ") or scancel " + j.id);
   }
   // What is done: every shard judged from its own results database.
@@ -370,8 +405,7 @@ int run(SlurmArgs a) {
   for (int k = 0; k < a.tasks; ++k) {
     std::map<std::string, std::string> meta;
     ShardState s = shard_state(suite, k, a.tasks, out, &meta);
-    if (s.exists)
-      check_resumable(meta, a, (shard_dir(out, k) / sim::kResultsFile).string());
+    if (s.exists) check_resumable(meta, a, (shard_dir(out, k) / sim::kResultsFile).string());
     stored += s.stored;
     failed += s.failed;
     if (!s.complete()) todo.push_back(k);
@@ -399,10 +433,10 @@ int run(SlurmArgs a) {
   const std::string array = todo.empty() ? "" : "--array=" + join(todo, ",");
   if (!a.submit) {
     if (!todo.empty())
-      std::printf("submit with --submit, or by hand:\n  id=$(sbatch --parsable %s %s)\n"
-                  "  sbatch --dependency=afterok:$id %s\n",
-                  array.c_str(), quote(sweep_sh.string()).c_str(),
-                  quote(merge_sh.string()).c_str());
+      std::printf(
+          "submit with --submit, or by hand:\n  id=$(sbatch --parsable %s %s)\n"
+          "  sbatch --dependency=afterok:$id %s\n",
+          array.c_str(), quote(sweep_sh.string()).c_str(), quote(merge_sh.string()).c_str());
     else
       std::printf("submit with --submit, or by hand:\n  sbatch %s\n",
                   quote(merge_sh.string()).c_str());
@@ -490,7 +524,9 @@ int status(const std::string& dir) {
     if (s.complete()) ++complete;
     std::printf("  %d  %ld/%ld episodes%s  %s\n", k, s.stored, s.expected,
                 s.failed ? (" (" + std::to_string(s.failed) + " failed)").c_str() : "",
-                s.complete() ? "complete" : s.exists ? "incomplete" : "not started");
+                s.complete() ? "complete"
+                : s.exists   ? "incomplete"
+                             : "not started");
   }
   long merged = -1;
   try {
@@ -508,18 +544,21 @@ int status(const std::string& dir) {
 
 CommandRegistrar reg("slurm", [](CLI::App& app) -> std::function<int()> {
   auto a = std::make_shared<SlurmArgs>();
-  auto* cmd = app.add_subcommand(
-      "slurm", "Write (and --submit) a sweep as a Slurm array job plus a merge job; "
-               "'slurm status DIR' shows its progress");
+  auto* cmd =
+      app.add_subcommand("slurm",
+                         "Write (and --submit) a sweep as a Slurm array job plus a merge job; "
+                         "'slurm status DIR' shows its progress");
   auto* suite_opt = cmd->add_option("suite", a->suite, "Suite YAML file");
-  auto* out_opt = cmd->add_option("--out", a->out, "Output folder (shards/K, slurm/ job scripts, "
-                                                   "merged results)");
+  auto* out_opt = cmd->add_option("--out", a->out,
+                                  "Output folder (shards/K, slurm/ job scripts, "
+                                  "merged results)");
   auto* tasks_opt = cmd->add_option("--tasks", a->tasks, "Array tasks = shards");
   cmd->add_option("--partition", a->partition, "Slurm partition (default: the cluster's)");
   cmd->add_option("--time", a->time, "Time limit per task, Slurm format (e.g. 30, 2:00:00)");
   cmd->add_option("--cpus", a->cpus, "CPUs per task (the sweep's -j)")->capture_default_str();
-  cmd->add_flag("--submit", a->submit, "Submit through sbatch (only missing or incomplete "
-                                       "shards)");
+  cmd->add_flag("--submit", a->submit,
+                "Submit through sbatch (only missing or incomplete "
+                "shards)");
   cmd->add_option("--metrics-profile", a->metrics_profile, "Passed to socnav sweep")
       ->capture_default_str();
   cmd->add_option("--max-time", a->max_time, "Passed to socnav sweep");

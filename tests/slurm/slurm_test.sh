@@ -6,7 +6,8 @@
 # deterministic column of results.sqlite). Then a deleted shard and a half-deleted one are
 # resubmitted alone (through a user-edited sweep.sbatch, which the rerun keeps), and the merge
 # again equals the unsharded sweep; another --tasks for the folder is refused. Every daemon is
-# stopped at the end, on failure too. Needs root and `scripts/install-deps`; fails (never skips) without.
+# stopped at the end, on failure too. Needs root and `scripts/install-deps`; fails (never skips)
+# without them.
 # Usage: slurm_test.sh PATH/TO/socnav
 set -euo pipefail
 
@@ -234,7 +235,8 @@ set -e
 [ $rc -eq 2 ] && grep -q "^socnav: error: .*holds shard 0/3 but --tasks 2" "$tmp/bad2.out" ||
   fail "--tasks 2 on a 3-shard folder gave rc $rc: $(cat "$tmp/bad2.out")"
 # An edited script survives the rerun and is the one that runs.
-sed -i 's|^set -euo pipefail$|set -euo pipefail\necho "edited by the user"|' "$tmp/run/slurm/sweep.sbatch"
+sed -i 's|^set -euo pipefail$|set -euo pipefail\necho "edited by the user"|' \
+  "$tmp/run/slurm/sweep.sbatch"
 "$socnav" slurm "$suite" --out "$tmp/run" --tasks 3 --cpus 1 --time 5 "${opts[@]}" --submit \
   2>"$tmp/submit3.err" | tee "$tmp/submit3.out"
 grep -q "sweep.sbatch differs .* kept" "$tmp/submit3.err" || fail "no note on the edited script"
@@ -242,5 +244,6 @@ grep -q "submitted array job [0-9]* (shards 1,2)" "$tmp/submit3.out" ||
   fail "the rerun did not submit exactly shards 1 and 2"
 wait_for 90 "the resubmitted jobs" queue_empty
 same_as_whole "resubmitted shards 1,2"
-grep -q "edited by the user" "$tmp"/run/slurm/logs/sweep-*_1.out || fail "the edited script did not run"
+grep -q "edited by the user" "$tmp"/run/slurm/logs/sweep-*_1.out ||
+  fail "the edited script did not run"
 echo "test_slurm: PASS after $(elapsed)"
