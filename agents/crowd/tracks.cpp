@@ -1,54 +1,14 @@
 #include "agents/crowd/tracks.h"
 
 #include <algorithm>
-#include <cerrno>
 #include <cmath>
-#include <cstdlib>
-#include <fstream>
 #include <sstream>
 
+#include "sim/core/csv.h"
 #include "sim/core/input_error.h"
+#include "sim/core/outside_file.h"
 
 namespace socnav::agents {
-namespace {
-
-struct Field {
-  std::string text;
-  int column = 1;  // 1-based
-};
-
-std::vector<Field> split(const std::string& line) {
-  std::vector<Field> out;
-  const bool comma = line.find(',') != std::string::npos;
-  size_t i = 0;
-  while (i <= line.size()) {
-    if (!comma) {
-      while (i < line.size() && (line[i] == ' ' || line[i] == '\t')) ++i;
-      if (i >= line.size()) break;
-    }
-    size_t end = i;
-    while (end < line.size() && (comma ? line[end] != ',' : (line[end] != ' ' && line[end] != '\t')))
-      ++end;
-    size_t b = i, e = end;  // trim spaces around comma-separated fields
-    while (b < e && (line[b] == ' ' || line[b] == '\t')) ++b;
-    while (e > b && (line[e - 1] == ' ' || line[e - 1] == '\t')) --e;
-    out.push_back({line.substr(b, e - b), static_cast<int>(b) + 1});
-    if (end >= line.size()) break;
-    i = end + 1;
-  }
-  return out;
-}
-
-bool parse_number(const std::string& s, double& out) {
-  if (s.empty()) return false;
-  char* end = nullptr;
-  errno = 0;
-  out = std::strtod(s.c_str(), &end);
-  return end && *end == '\0' && errno != ERANGE && std::isfinite(out);
-}
-
-}  // namespace
-
 Tracks parse_tracks(const std::string& text, const std::string& file_name) {
   Tracks tracks;
   tracks.file = file_name;
@@ -61,17 +21,17 @@ Tracks parse_tracks(const std::string& text, const std::string& file_name) {
     if (!line.empty() && line.back() == '\r') line.pop_back();
     size_t start = line.find_first_not_of(" \t");
     if (start == std::string::npos || line[start] == '#') continue;
-    std::vector<Field> fields = split(line);
+    std::vector<sim::CsvField> fields = sim::split_csv_line(line);
     auto fail = [&](int column, const std::string& message) {
       throw InputError({file_name, line_no, column}, message);
     };
     double values[4];
     bool numeric = fields.size() == 4;
-    for (size_t k = 0; numeric && k < 4; ++k) numeric = parse_number(fields[k].text, values[k]);
+    for (size_t k = 0; numeric && k < 4; ++k) numeric = sim::parse_finite_number(fields[k].text, values[k]);
     if (first_content && !numeric) {
       first_content = false;
       bool words = true;  // a header line has no numbers at all
-      for (const auto& f : fields) words = words && !parse_number(f.text, values[0]);
+      for (const auto& f : fields) words = words && !sim::parse_finite_number(f.text, values[0]);
       if (words) continue;
     }
     first_content = false;
@@ -81,7 +41,7 @@ Tracks parse_tracks(const std::string& text, const std::string& file_name) {
     }
     static const char* kNames[4] = {"frame or time", "id", "x", "y"};
     for (size_t k = 0; k < 4; ++k) {
-      if (!parse_number(fields[k].text, values[k])) {
+      if (!sim::parse_finite_number(fields[k].text, values[k])) {
         fail(fields[k].column, std::string("expected a finite number for ") + kNames[k] +
                                    ", got '" + fields[k].text + "'");
       }
@@ -103,13 +63,7 @@ Tracks parse_tracks(const std::string& text, const std::string& file_name) {
   return tracks;
 }
 
-Tracks load_tracks(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError({path, 0, 0}, "cannot open track file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return parse_tracks(text.str(), path);
-}
+Tracks load_tracks(const std::string& path) { return parse_tracks(sim::read_outside_file(path), path); }
 
 bool track_state(const std::vector<TrackSample>& track, double t, double time_scale,
                  sim::Vec2& position, sim::Vec2& velocity) {
