@@ -175,7 +175,7 @@ EpisodeLog parse_trajectory_csv(const std::string& text, const std::string& file
       };
       p.active = !columns.empty() && !cell("x")->text.empty() && !cell("y")->text.empty();
       if (p.active && cell("active")) {
-        double a = value("active", 1, 1);
+        double a = value("active", 1e3, 1);
         if (a != 0 && a != 1)
           throw InputError({file, line_no, cell("active")->column}, name + "active must be 0 or 1");
         p.active = a == 1;
