@@ -169,6 +169,10 @@ std::vector<std::string> EsocialnavModel::ask_dialog(const sim::Image& image,
         }
         for (int64_t i = 0; i < image_tokens.size(1); ++i) expanded.push_back(kImageSlot + i);
       }
+      if (expanded.size() >= static_cast<size_t>(lm.config().max_position_embeddings))
+        throw std::invalid_argument("ask: the prompt is " + std::to_string(expanded.size()) +
+                                    " tokens (image included), the model's context is " +
+                                    std::to_string(lm.config().max_position_embeddings));
       size_t common = 0;
       while (common < m.cached.size() && common < expanded.size() &&
              m.cached[common] == expanded[common])

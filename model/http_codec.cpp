@@ -6,7 +6,7 @@
 #include <stdexcept>
 #include <vector>
 
-#include "model/text_file.h"
+#include "sim/core/outside_file.h"
 #include "sim/core/input_error.h"
 
 namespace socnav::model {
@@ -95,8 +95,63 @@ std::string encode_png(const sim::Image& image) {
   return std::string(buf.begin(), buf.end());
 }
 
+ImageHeader read_image_header(const std::string& bytes, const std::string& what) {
+  auto u8 = [&](size_t i) { return static_cast<std::uint32_t>(static_cast<unsigned char>(bytes[i])); };
+  auto be16 = [&](size_t i) { return (u8(i) << 8) | u8(i + 1); };
+  auto be32 = [&](size_t i) { return (be16(i) << 16) | be16(i + 2); };
+  ImageHeader h;
+  static const char kPng[] = "\x89PNG\r\n\x1a\n";
+  if (bytes.size() >= 8 && bytes.compare(0, 8, kPng, 8) == 0) {
+    // Signature, then the IHDR chunk: length 13, "IHDR", width, height (big-endian, 1..2^31-1).
+    if (bytes.size() < 24 || be32(8) != 13 || bytes.compare(12, 4, "IHDR") != 0)
+      throw std::invalid_argument(what + ": PNG without a valid IHDR header");
+    std::uint32_t w = be32(16), h32 = be32(20);
+    if (w == 0 || h32 == 0 || w > 0x7FFFFFFFu || h32 > 0x7FFFFFFFu)
+      throw std::invalid_argument(what + ": PNG header gives a size of " + std::to_string(w) + "x" +
+                                  std::to_string(h32));
+    h.format = "png";
+    h.width = static_cast<int>(w);
+    h.height = static_cast<int>(h32);
+    return h;
+  }
+  if (bytes.size() >= 3 && u8(0) == 0xFF && u8(1) == 0xD8 && u8(2) == 0xFF) {
+    // Marker segments after SOI until a start-of-frame (SOF0..SOF15 but DHT, JPG, DAC) gives
+    // height and width; a scan (SOS) or the end before one is malformed.
+    size_t i = 2;
+    while (true) {
+      while (i < bytes.size() && u8(i) == 0xFF) ++i;  // fill bytes
+      if (i >= bytes.size()) break;
+      const std::uint32_t marker = u8(i++);
+      if (marker == 0xD8 || marker == 0x01 || (marker >= 0xD0 && marker <= 0xD7)) continue;  // no length
+      if (marker == 0xD9 || marker == 0xDA || i + 2 > bytes.size()) break;
+      const std::uint32_t length = be16(i);
+      if (length < 2) break;
+      const bool sof = marker >= 0xC0 && marker <= 0xCF && marker != 0xC4 && marker != 0xC8 && marker != 0xCC;
+      if (sof) {
+        if (length < 7 || i + 7 > bytes.size()) break;
+        std::uint32_t height = be16(i + 3), width = be16(i + 5);
+        if (width == 0 || height == 0)
+          throw std::invalid_argument(what + ": JPEG header gives a size of " + std::to_string(width) + "x" +
+                                      std::to_string(height));
+        h.format = "jpeg";
+        h.width = static_cast<int>(width);
+        h.height = static_cast<int>(height);
+        return h;
+      }
+      i += length;
+    }
+    throw std::invalid_argument(what + ": JPEG without a readable frame header");
+  }
+  throw std::invalid_argument(what + ": not a readable image (PNG or JPEG expected)");
+}
+
 sim::Image decode_image(const std::string& bytes, const std::string& what, long max_pixels) {
   if (bytes.empty()) throw std::invalid_argument(what + ": no image data");
+  const ImageHeader header = read_image_header(bytes, what);
+  if (static_cast<long long>(header.width) * header.height > max_pixels)
+    throw std::invalid_argument(what + ": " + std::to_string(header.width) + "x" +
+                                std::to_string(header.height) + " is larger than allowed (" +
+                                std::to_string(max_pixels) + " pixels)");
   std::vector<uchar> buf(bytes.begin(), bytes.end());
   cv::Mat bgr;
   try {
@@ -104,10 +159,11 @@ sim::Image decode_image(const std::string& bytes, const std::string& what, long 
   } catch (const cv::Exception& e) {
     throw std::invalid_argument(what + ": not a readable image (" + e.what() + ")");
   }
-  if (bgr.empty()) throw std::invalid_argument(what + ": not a readable image (PNG, JPEG, ...)");
-  if (static_cast<long>(bgr.cols) * bgr.rows > max_pixels)
-    throw std::invalid_argument(what + ": " + std::to_string(bgr.cols) + "x" +
-                                std::to_string(bgr.rows) + " is larger than allowed");
+  if (bgr.empty()) throw std::invalid_argument(what + ": not a readable image (corrupt " + header.format + ")");
+  const bool same = bgr.cols == header.width && bgr.rows == header.height;
+  const bool turned = bgr.cols == header.height && bgr.rows == header.width;  // EXIF orientation
+  if (!same && !turned)  // never larger than checked above
+    throw std::invalid_argument(what + ": decoded size differs from the " + header.format + " header");
   sim::Image out;
   out.width = bgr.cols;
   out.height = bgr.rows;
@@ -124,10 +180,10 @@ sim::Image decode_image(const std::string& bytes, const std::string& what, long 
   return out;
 }
 
-sim::Image read_image_file(const std::string& path) {
-  std::string bytes = read_text_file(path);
+sim::Image read_image_file(const std::string& path, long max_pixels) {
+  std::string bytes = sim::read_outside_file(path, kMaxImageFileBytes);
   try {
-    return decode_image(bytes, path);
+    return decode_image(bytes, path, max_pixels);
   } catch (const std::invalid_argument& e) {
     std::string m = e.what();
     throw InputError(SourceLocation{path, 0, 0}, m.substr(m.find(": ") + 2));

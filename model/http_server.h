@@ -15,14 +15,24 @@
 // Mapping: every user message is one question, asked in order (the model answers the earlier
 // ones itself, as in E-SocialNav's five-question dialog); assistant and system messages are
 // accepted and not used; at most one image (a base64 data URL, PNG or JPEG; nothing is
-// fetched). Errors are OpenAI-style {"error": {"message", "type"}} with 400 (bad request), 404,
-// 413 (body too large) or 500. One answer is computed at a time; other requests wait. Torch-free.
+// fetched; its size is read from the PNG/JPEG header and checked before decoding). Errors are
+// OpenAI-style {"error": {"message", "type"}}: 400 for every malformed body (invalid JSON or
+// UTF-8, numbers out of range, too long a prompt, too large an image), 404, 405, 408 (request
+// not received in time), 413 (body too large, chunked included), 414/431 (request line /
+// headers too large), 503 (queue full) or 500 (the answerer failed). Torch-free.
+//
+// Serving: one I/O thread multiplexes every connection (poll), so slow or idle clients hold no
+// thread; /health and /v1/models are answered on it at once. Chat requests go to a bounded
+// queue served by `workers` threads (JSON and image decoding in parallel, the answerer one at
+// a time). Headers must arrive within header_timeout_s, the whole request within
+// read_timeout_s; idle keep-alive connections close after idle_timeout_s.
 #include <cstdint>
 #include <functional>
 #include <memory>
 #include <string>
 #include <vector>
 
+#include "model/http_codec.h"
 #include "sim/core/image.h"
 
 namespace socnav::model {
@@ -59,11 +69,22 @@ struct ServerOptions {
   std::string host = "127.0.0.1";
   int port = 8080;                       // 0: any free port (see ChatServer::port())
   std::string model_name = "esocialnav";
-  size_t max_body_bytes = 32u << 20;     // 413 above
-  double read_timeout_s = 30;
-  double write_timeout_s = 30;
+  size_t max_body_bytes = 32u << 20;     // 413 above (Content-Length or chunked)
+  size_t max_header_bytes = 16u << 10;   // request line + headers; 414 / 431 above
+  int max_headers = 100;                 // 431 above
+  size_t max_prompt_bytes = kMaxPromptBytes;  // text of all user messages together; 400 above
+  long max_image_pixels = kMaxImagePixels;    // width x height from the image header; 400 above
+  int max_json_depth = 64;               // nesting of the request body; 400 above
+  double header_timeout_s = 10;          // request line + headers from their first byte; 408
+  double read_timeout_s = 30;            // whole request from its first byte; 408
+  double idle_timeout_s = 5;             // keep-alive connection without a request: closed
+  double write_timeout_s = 30;           // a response not taken by the client: connection closed
   double request_timeout_s = 0;          // generation budget per request (ChatQuery::timeout_s)
   int max_tokens_limit = 1024;           // requests asking for more get 400
+  int workers = 2;                       // threads decoding chat requests (answers: one at a time)
+  int queue_limit = 64;                  // chat requests waiting for a worker; 503 above
+  int max_connections = 512;             // then the longest-idle one is closed, or 503
+  void validate() const;                 // throws std::invalid_argument
 };
 
 class ChatServer {
@@ -75,12 +96,12 @@ class ChatServer {
 
   // Binds; throws std::runtime_error when the address is taken. Returns the bound port.
   int bind();
-  void listen();   // serves until stop() (bind() first)
+  void listen();   // serves until stop() (binds if needed); finishes answers under way
   void start();    // bind() if needed, then listen() on a background thread
   void stop();     // safe from any thread; listen() returns
   int port() const { return port_; }
   std::string url() const;  // "http://HOST:PORT"
-  long requests_served() const;
+  long requests_served() const;  // chat completions answered (any status)
 
  private:
   struct Impl;

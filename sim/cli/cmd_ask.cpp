@@ -6,6 +6,7 @@
 
 #include "model/esocialnav.h"
 #include "model/http_codec.h"
+#include "model/tokenizer.h"
 #include "sim/cli/command.h"
 
 namespace socnav::cli {
@@ -26,6 +27,18 @@ struct AskArgs {
 
 int run(const AskArgs& a) {
   if (a.max_tokens < 1) throw UsageError("--max-tokens must be >= 1");
+  size_t prompt_bytes = 0;
+  for (size_t i = 0; i < a.questions.size(); ++i) {
+    if (size_t bad = model::utf8_invalid_at(a.questions[i]); bad != std::string::npos)
+      throw UsageError("question " + std::to_string(i + 1) + " is not valid UTF-8 (byte " +
+                       std::to_string(bad) + ")");
+    prompt_bytes += a.questions[i].size();
+  }
+  if (prompt_bytes > model::kMaxPromptBytes)
+    throw UsageError("the questions are longer than the limit of " +
+                     std::to_string(model::kMaxPromptBytes) + " bytes");
+  // Before the model loads: the image's size is checked from its header, then it is decoded
+  // (model::decode_image, the same path as `socnav serve`).
   sim::Image image = model::read_image_file(a.image);
   model::EsocialnavLoadOptions load;
   load.threads = a.threads;

@@ -1,7 +1,8 @@
 // socnav serve --model DIR --port P: E-SocialNav behind an OpenAI-compatible chat-completions
 // API (model/http_server.h): POST /v1/chat/completions, GET /v1/models, GET /health. Serves
 // until SIGINT / SIGTERM. `--answerer image-rule` serves the documented rule over the image
-// instead of a model (tests and demos of the HTTP path without weights).
+// instead of a model (tests and demos of the HTTP path without weights). Limits and timeouts
+// (body, headers, prompt, image size, a bounded queue): model/http_server.h.
 #include <signal.h>
 #include <unistd.h>
 
@@ -34,6 +35,8 @@ struct ServeArgs {
   int threads = 2;
   double timeout_s = 0;
   bool task_prompt = false;
+  int workers = 2;
+  int queue_limit = 64;
 };
 
 int run(const ServeArgs& a) {
@@ -42,6 +45,8 @@ int run(const ServeArgs& a) {
   options.port = a.port;
   options.model_name = a.name;
   options.request_timeout_s = a.timeout_s;
+  options.workers = a.workers;
+  options.queue_limit = a.queue_limit;
 
   std::unique_ptr<model::EsocialnavModel> net;
   model::Answerer answerer;
@@ -105,6 +110,10 @@ CommandRegistrar reg("serve", [](CLI::App& app) -> std::function<int()> {
   cmd->add_option("--threads", args->threads, "Torch threads")->capture_default_str();
   cmd->add_option("--timeout", args->timeout_s, "Generation budget per request in s (0: none)");
   cmd->add_flag("--task-prompt", args->task_prompt, "Prepend E-SocialNav's task prompt");
+  cmd->add_option("--workers", args->workers, "Threads decoding chat requests (answers: one at a time)")
+      ->check(CLI::Range(1, 64))->capture_default_str();
+  cmd->add_option("--queue", args->queue_limit, "Chat requests that may wait; more get 503")
+      ->check(CLI::Range(1, 100000))->capture_default_str();
   return [args] { return run(*args); };
 });
 
