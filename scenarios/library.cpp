@@ -40,12 +40,34 @@ std::string sentence_at(const std::string& text, size_t from) {
 }  // namespace
 
 std::vector<std::string> find_yaml_files(const std::string& path) {
-  std::vector<std::string> out;
-  if (fs::is_regular_file(path)) return {path};
-  if (!fs::is_directory(path)) throw InputError({path, 0, 0}, "no such file or folder");
-  for (const auto& e : fs::recursive_directory_iterator(path)) {
-    if (e.is_regular_file() && e.path().extension() == ".yaml") out.push_back(e.path().string());
+  // error_code forms throughout: an over-long name or a symlink loop is bad input (exit 2), not a
+  // filesystem_error.
+  auto fail = [&](const std::string& where, const std::error_code& ec) {
+    throw InputError({where, 0, 0}, "cannot read: " + ec.message());
+  };
+  std::error_code ec;
+  fs::file_status st = fs::status(path, ec);
+  if (st.type() == fs::file_type::not_found) throw InputError({path, 0, 0}, "no such file or folder");
+  if (ec) fail(path, ec);
+  if (fs::is_regular_file(st)) return {path};
+  if (!fs::is_directory(st)) {
+    throw InputError({path, 0, 0}, "is not a file or folder (a FIFO, socket or device?)");
   }
+  std::vector<std::string> out;
+  fs::recursive_directory_iterator it(path, ec), end;
+  if (ec) fail(path, ec);
+  for (; it != end; it.increment(ec)) {
+    if (ec) fail(path, ec);
+    const fs::path& p = it->path();
+    if (p.extension() != ".yaml") continue;
+    // A file that cannot even be looked at (a symlink loop) is listed, so loading it reports why;
+    // a dangling link or a folder named *.yaml is skipped.
+    std::error_code entry_ec;
+    bool regular = it->is_regular_file(entry_ec);
+    if (regular || (entry_ec && entry_ec != std::errc::no_such_file_or_directory))
+      out.push_back(p.string());
+  }
+  if (ec) fail(path, ec);
   std::sort(out.begin(), out.end());
   return out;
 }

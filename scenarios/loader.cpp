@@ -247,17 +247,19 @@ PolicySpec parse_policy(const Value& v) {
 // at the largest radius their attribute distribution allows, so a file valid for one seed is
 // valid for all.
 
-// m, the crowd's default radius when no distribution is given (agents/crowd/attributes.cpp).
+// m, the crowd's default radius when no distribution is given, and the range a person's radius
+// may take (agents/crowd/attributes.cpp draws within it).
 constexpr double kDefaultPersonRadius = 0.25;
+constexpr double kMinPersonRadius = 0.1, kMaxPersonRadius = 0.6;
 
 double largest_radius(const Value* v, double fallback) {
   if (!v) return fallback;
   if (v->is_list()) {
-    auto r = v->as_numbers();
+    auto r = v->as_numbers(kMinPersonRadius, kMaxPersonRadius);
     if (r.size() != 2) v->fail("expected a number or a range [lo, hi]");
     return std::max(r[0], r[1]);
   }
-  return v->as_number();
+  return v->as_number(kMinPersonRadius, kMaxPersonRadius);
 }
 
 double person_radius(const CrowdSpec& crowd, const PersonSpec& p) {
@@ -433,15 +435,32 @@ void check_geometry(const Scenario& s, const Value& doc) {
   }
 }
 
+// A chain of extends: longer than this is refused (a cycle is caught earlier, by name).
+constexpr size_t kMaxExtendsDepth = 32;
+
+// The identity of a file for cycle detection; never throws (an over-long path or a symlink loop
+// has been refused by read_outside_file before this is asked).
+std::string file_key(const fs::path& p) {
+  std::error_code ec;
+  fs::path canonical = fs::weakly_canonical(p, ec);
+  return ec ? p.lexically_normal().string() : canonical.string();
+}
+
 Value resolve_extends(const Value& doc, const fs::path& dir, std::set<std::string>& chain) {
   const Value* ext = doc.find("extends");
   if (!ext) return doc;
-  fs::path base_path = dir / ext->as_string();
-  std::string key = fs::weakly_canonical(base_path).string();
-  if (chain.count(key)) ext->fail("extends: cycle through '" + ext->as_string() + "'");
-  if (!fs::exists(base_path)) ext->fail("extends: no such file '" + base_path.string() + "'");
+  const std::string& name = ext->as_string();
+  if (name.empty()) ext->fail("extends: expected a file name");
+  fs::path base_path = dir / name;
+  if (chain.size() >= kMaxExtendsDepth) {
+    ext->fail("extends: chain longer than " + std::to_string(kMaxExtendsDepth) + " files");
+  }
+  // Regular files only (a folder, FIFO or /dev/zero is refused before it is opened).
+  std::string text = read_named_file(*ext, base_path.string(), "extends: ", "file", kMaxYamlBytes);
+  std::string key = file_key(base_path);
+  if (chain.count(key)) ext->fail("extends: cycle through '" + name + "'");
   chain.insert(key);
-  Value base = resolve_extends(parse_yaml_file(base_path.string()), base_path.parent_path(), chain);
+  Value base = resolve_extends(parse_yaml(text, base_path.string()), base_path.parent_path(), chain);
   Value own = doc;
   auto& m = own.map;
   for (auto it = m.begin(); it != m.end(); ++it) {
@@ -504,7 +523,7 @@ Scenario load_scenario_text(const std::string& yaml, const std::string& name_for
 
 Scenario load_scenario(const std::string& path) {
   Value doc = parse_yaml_file(path);
-  std::set<std::string> chain{fs::weakly_canonical(path).string()};
+  std::set<std::string> chain{file_key(path)};
   return scenario_from_value(resolve_extends(doc, fs::path(path).parent_path(), chain));
 }
 

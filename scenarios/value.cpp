@@ -1,50 +1,158 @@
 #include "scenarios/value.h"
 
+#include <yaml-cpp/depthguard.h>
+#include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/yaml.h>
 
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
-#include <fstream>
+#include <filesystem>
 #include <sstream>
+#include <unordered_map>
+#include <unordered_set>
+
+#include "sim/core/outside_file.h"
+#include "sim/core/utf8.h"
 
 namespace socnav::scenarios {
 namespace {
 
-Value convert(const YAML::Node& node, const std::string& file, const std::string& path) {
+SourceLocation location_of(const std::string& file, const YAML::Mark& m) {
+  return {file, m.line + 1, m.column + 1};
+}
+
+// The text must be UTF-8 (JSON outputs and messages carry it) without the control characters
+// YAML forbids (tab, LF and CR are allowed).
+void check_text(const std::string& text, const std::string& file) {
+  size_t bad = sim::utf8_invalid_offset(text);
+  if (bad != std::string::npos) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "invalid UTF-8 (byte 0x%02X): YAML files must be UTF-8",
+                  static_cast<unsigned char>(text[bad]));
+    throw InputError(json_error_location(file, text, bad + 1), buf);
+  }
+  for (size_t i = 0; i < text.size(); ++i) {
+    unsigned char c = static_cast<unsigned char>(text[i]);
+    if ((c < 0x20 && c != '\t' && c != '\n' && c != '\r') || c == 0x7F) {
+      char buf[64];
+      std::snprintf(buf, sizeof buf, "control character 0x%02X is not allowed in YAML", c);
+      throw InputError(json_error_location(file, text, i + 1), buf);
+    }
+  }
+}
+
+// A pass over the parser's event stream before any tree is built: nesting depth, and the node
+// count once every alias is expanded (an alias costs the size of what it names), so a
+// "billion laughs" file is refused at the alias that crosses the limit, in linear time.
+class LimitCheck : public YAML::EventHandler {
+ public:
+  explicit LimitCheck(const std::string& file) : file_(file) {}
+
+  void OnDocumentStart(const YAML::Mark&) override {}
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark& mark, YAML::anchor_t anchor) override { leaf(mark, anchor); }
+  void OnScalar(const YAML::Mark& mark, const std::string&, YAML::anchor_t anchor,
+                const std::string&) override {
+    leaf(mark, anchor);
+  }
+  void OnAlias(const YAML::Mark& mark, YAML::anchor_t anchor) override {
+    for (const auto& f : open_)
+      if (f.anchor == anchor && anchor != YAML::NullAnchor)
+        fail(mark, "alias refers to a node that contains it (a cycle)");
+    auto it = sizes_.find(anchor);
+    add(mark, it == sizes_.end() ? 1 : it->second);
+  }
+  void OnSequenceStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t anchor,
+                       YAML::EmitterStyle::value) override {
+    start(mark, anchor);
+  }
+  void OnSequenceEnd() override { end(); }
+  void OnMapStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t anchor,
+                  YAML::EmitterStyle::value) override {
+    start(mark, anchor);
+  }
+  void OnMapEnd() override { end(); }
+
+ private:
+  struct Open {
+    YAML::anchor_t anchor;
+    long long first;  // nodes_ before this collection
+  };
+
+  [[noreturn]] void fail(const YAML::Mark& mark, const std::string& message) const {
+    throw InputError(location_of(file_, mark), message);
+  }
+  void add(const YAML::Mark& mark, long long n) {
+    nodes_ += n;
+    if (nodes_ > kMaxYamlNodes) {
+      fail(mark, "more than " + std::to_string(kMaxYamlNodes) +
+                     " YAML nodes once aliases are expanded (an alias bomb?)");
+    }
+  }
+  void leaf(const YAML::Mark& mark, YAML::anchor_t anchor) {
+    add(mark, 1);
+    if (anchor != YAML::NullAnchor) sizes_[anchor] = 1;
+  }
+  void start(const YAML::Mark& mark, YAML::anchor_t anchor) {
+    if (static_cast<int>(open_.size()) >= kMaxYamlDepth) {
+      fail(mark, "YAML nested deeper than " + std::to_string(kMaxYamlDepth) + " levels");
+    }
+    open_.push_back({anchor, nodes_});
+    add(mark, 1);
+  }
+  void end() {
+    Open f = open_.back();
+    open_.pop_back();
+    if (f.anchor != YAML::NullAnchor) sizes_[f.anchor] = nodes_ - f.first;
+  }
+
+  const std::string& file_;
+  std::vector<Open> open_;
+  std::unordered_map<YAML::anchor_t, long long> sizes_;
+  long long nodes_ = 0;
+};
+
+Value convert(const YAML::Node& node, const std::string& file, const std::string& path,
+              const SourceLocation& fallback) {
   Value v;
-  v.where = {file, node.Mark().line + 1, node.Mark().column + 1};
+  // Empty documents and empty values have no mark of their own: use the enclosing one.
+  v.where = node.Mark().line >= 0 ? location_of(file, node.Mark()) : fallback;
   v.path = path;
   switch (node.Type()) {
     case YAML::NodeType::Scalar:
       v.kind = Value::Kind::kScalar;
       v.scalar = node.Scalar();
+      if (!sim::is_valid_utf8(v.scalar)) v.fail("invalid UTF-8 in text");  // e.g. from escapes
       break;
     case YAML::NodeType::Sequence: {
       v.kind = Value::Kind::kList;
       size_t i = 0;
       for (const auto& item : node) {
-        v.list.push_back(convert(item, file, path + "[" + std::to_string(i++) + "]"));
+        v.list.push_back(convert(item, file, path + "[" + std::to_string(i++) + "]", v.where));
       }
       break;
     }
-    case YAML::NodeType::Map:
+    case YAML::NodeType::Map: {
       v.kind = Value::Kind::kMap;
+      std::unordered_set<std::string> seen;
       for (const auto& kv : node) {
         if (!kv.first.IsScalar()) {
-          throw InputError({file, kv.first.Mark().line + 1, kv.first.Mark().column + 1},
-                           "map keys must be plain words");
+          throw InputError(location_of(file, kv.first.Mark()), "map keys must be plain words");
         }
         std::string key = kv.first.Scalar();
-        for (const auto& existing : v.map) {
-          if (existing.first == key) {
-            throw InputError({file, kv.first.Mark().line + 1, kv.first.Mark().column + 1},
-                             "duplicate key '" + key + "'");
-          }
+        if (!sim::is_valid_utf8(key)) {
+          throw InputError(location_of(file, kv.first.Mark()), "invalid UTF-8 in a key");
         }
-        v.map.emplace_back(key, convert(kv.second, file, path.empty() ? key : path + "." + key));
+        if (!seen.insert(key).second) {
+          throw InputError(location_of(file, kv.first.Mark()), "duplicate key '" + key + "'");
+        }
+        SourceLocation key_at = location_of(file, kv.first.Mark());
+        v.map.emplace_back(key,
+                           convert(kv.second, file, path.empty() ? key : path + "." + key, key_at));
       }
       break;
+    }
     default:
       v.kind = Value::Kind::kNull;
   }
@@ -162,7 +270,17 @@ const std::string& Value::as_string() const {
 sim::Vec2 Value::as_point() const {
   if (kind != Kind::kList || list.size() != 2)
     fail("expected a point [x, y], got " + describe_kind());
-  return {list[0].as_number(), list[1].as_number()};
+  double c[2];
+  for (int k = 0; k < 2; ++k) {
+    c[k] = list[k].as_number();
+    if (std::abs(c[k]) > kMaxCoordinate) {
+      std::ostringstream msg;
+      msg << "coordinate out of range: expected |x|, |y| <= " << kMaxCoordinate << " m, got "
+          << list[k].scalar;
+      list[k].fail(msg.str());
+    }
+  }
+  return {c[0], c[1]};
 }
 
 std::vector<sim::Vec2> Value::as_points() const {
@@ -176,6 +294,13 @@ std::vector<double> Value::as_numbers() const {
   if (kind != Kind::kList) fail("expected a list of numbers, got " + describe_kind());
   std::vector<double> out;
   for (const auto& item : list) out.push_back(item.as_number());
+  return out;
+}
+
+std::vector<double> Value::as_numbers(double min, double max) const {
+  if (kind != Kind::kList) fail("expected a list of numbers, got " + describe_kind());
+  std::vector<double> out;
+  for (const auto& item : list) out.push_back(item.as_number(min, max));
   return out;
 }
 
@@ -222,21 +347,47 @@ void Value::check_keys(const std::vector<std::string>& allowed) const {
 }
 
 Value parse_yaml(const std::string& text, const std::string& file_name) {
+  if (text.size() > kMaxYamlBytes) {
+    throw InputError({file_name, 0, 0}, "YAML text of " + std::to_string(text.size()) +
+                                            " bytes, more than the " +
+                                            std::to_string(kMaxYamlBytes) + " accepted");
+  }
+  check_text(text, file_name);
   YAML::Node root;
   try {
+    {
+      std::istringstream in(text);
+      YAML::Parser parser(in);
+      LimitCheck limits(file_name);
+      parser.HandleNextDocument(limits);
+    }
     root = YAML::Load(text);
+  } catch (const YAML::DeepRecursion& e) {
+    throw InputError(location_of(file_name, e.mark),
+                     "YAML nested deeper than " + std::to_string(kMaxYamlDepth) + " levels");
   } catch (const YAML::Exception& e) {
-    throw InputError({file_name, e.mark.line + 1, e.mark.column + 1}, "malformed YAML: " + e.msg);
+    SourceLocation at = e.mark.line >= 0 ? location_of(file_name, e.mark)
+                                         : SourceLocation{file_name, 1, 1};
+    throw InputError(at, "malformed YAML: " + e.msg);
   }
-  return convert(root, file_name, "");
+  return convert(root, file_name, "", {file_name, 1, 1});
+}
+
+std::string read_named_file(const Value& at, const std::string& path, const std::string& prefix,
+                            const std::string& noun, std::uintmax_t max_bytes) {
+  std::error_code ec;
+  if (std::filesystem::status(path, ec).type() == std::filesystem::file_type::not_found) {
+    at.fail(prefix + "no such " + noun + " '" + path + "'");
+  }
+  try {
+    return sim::read_outside_file(path, max_bytes);
+  } catch (const InputError& e) {
+    at.fail(prefix + noun + " '" + path + "': " + e.message());
+  }
 }
 
 Value parse_yaml_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError({path, 0, 0}, "cannot open file");
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  return parse_yaml(buffer.str(), path);
+  return parse_yaml(sim::read_outside_file(path, kMaxYamlBytes), path);
 }
 
 std::string to_yaml(const Value& value) {
@@ -248,15 +399,16 @@ std::string to_yaml(const Value& value) {
 Value merge(const Value& base, const Value& override_value) {
   if (!base.is_map() || !override_value.is_map()) return override_value;
   Value out = base;
+  std::unordered_map<std::string, size_t> index;  // keys are unique (parse_yaml checks)
+  for (size_t i = 0; i < out.map.size(); ++i) index.emplace(out.map[i].first, i);
   for (const auto& [key, v] : override_value.map) {
-    bool replaced = false;
-    for (auto& [k, existing] : out.map) {
-      if (k == key) {
-        existing = merge(existing, v);
-        replaced = true;
-      }
+    auto it = index.find(key);
+    if (it != index.end()) {
+      out.map[it->second].second = merge(out.map[it->second].second, v);
+    } else {
+      index.emplace(key, out.map.size());
+      out.map.emplace_back(key, v);
     }
-    if (!replaced) out.map.emplace_back(key, v);
   }
   return out;
 }

@@ -3,6 +3,7 @@
 // The loader turns yaml-cpp nodes into Values once; everything after that (extends: merging,
 // strict validation, parameter blocks handed to crowd models and policies) reads Values, so
 // every error can name FILE:LINE:COL and the key path.
+#include <cstdint>
 #include <string>
 #include <utility>
 #include <vector>
@@ -11,6 +12,13 @@
 #include "sim/core/types.h"
 
 namespace socnav::scenarios {
+
+// Limits on what one YAML document may be, so a small hostile file cannot eat memory or time.
+inline constexpr std::uintmax_t kMaxYamlBytes = std::uintmax_t{16} << 20;  // per file
+inline constexpr int kMaxYamlDepth = 64;          // nested maps/lists
+inline constexpr long long kMaxYamlNodes = 250000;  // nodes once aliases are expanded
+// m, the bound on every coordinate and point component (as_point, as_points).
+inline constexpr double kMaxCoordinate = 1e6;
 
 class Value {
  public:
@@ -38,15 +46,16 @@ class Value {
   bool has(const std::string& key) const { return find(key) != nullptr; }
 
   // Typed reads; each throws InputError at this node's location naming the path and what was
-  // expected.
+  // expected. Numbers are finite; ranges are inclusive.
   double as_number() const;
-  double as_number(double min, double max) const;  // inclusive range
+  double as_number(double min, double max) const;
   long long as_int(long long min, long long max) const;
   bool as_bool() const;
   const std::string& as_string() const;
-  sim::Vec2 as_point() const;                   // [x, y]
-  std::vector<sim::Vec2> as_points() const;     // [[x, y], ...]
+  sim::Vec2 as_point() const;                   // [x, y], each within +-kMaxCoordinate
+  std::vector<sim::Vec2> as_points() const;     // [[x, y], ...], each within +-kMaxCoordinate
   std::vector<double> as_numbers() const;       // [a, b, ...]
+  std::vector<double> as_numbers(double min, double max) const;
 
   // Lookups with defaults: the key may be absent; when present it must have the right type.
   double number(const std::string& key, double fallback, double min, double max) const;
@@ -64,8 +73,18 @@ class Value {
 };
 
 // Parses YAML text into a Value tree; syntax errors become InputError with the YAML position.
+// The one YAML reader: the text must be UTF-8 without control characters, at most
+// kMaxYamlDepth levels deep and kMaxYamlNodes nodes with aliases expanded (checked on the event
+// stream before any tree is built, so an alias bomb costs nothing).
 Value parse_yaml(const std::string& text, const std::string& file_name);
+// The same for a file read with sim::read_outside_file: regular files of at most kMaxYamlBytes.
 Value parse_yaml_file(const std::string& path);
+// The bytes of an outside file that the YAML names at `at` (extends:, a replay file:), read with
+// sim::read_outside_file (regular files only, at most max_bytes); any failure is an InputError at
+// `at`'s location: "<prefix>no such <noun> 'PATH'" or "<prefix><noun> 'PATH': why".
+std::string read_named_file(const Value& at, const std::string& path, const std::string& prefix,
+                            const std::string& noun, std::uintmax_t max_bytes);
+
 // Writes a Value tree back as YAML text (used by `socnav scenarios show`).
 std::string to_yaml(const Value& value);
 

@@ -4,6 +4,7 @@
 #include <filesystem>
 
 #include "agents/crowd/behaviour.h"
+#include "sim/core/outside_file.h"
 
 namespace socnav::agents {
 namespace {
@@ -207,8 +208,10 @@ ReplaySpec replay_spec(const scenarios::Component& spec, const BehaviourSetup& s
   if (setup.track_cache && setup.track_cache->count(key)) {
     r.tracks = setup.track_cache->at(key);
   } else {
-    if (!std::filesystem::exists(path)) file.fail("no such track file '" + path.string() + "'");
-    r.tracks = std::make_shared<const Tracks>(load_tracks(path.string()));
+    // The one reader for outside files; a bad path is reported where file: is written.
+    std::string text = scenarios::read_named_file(file, path.string(), "", "track file",
+                                                  sim::kMaxOutsideFileBytes);
+    r.tracks = std::make_shared<const Tracks>(parse_tracks(text, path.string()));
     if (setup.track_cache) (*setup.track_cache)[key] = r.tracks;
   }
   const scenarios::Value& id = p.required("id");

@@ -8,6 +8,8 @@
 #include "agents/policies/openai_policy.h"
 #include "agents/policies/esocialnav_policy.h"
 #include "agents/policies/oracle.h"
+#include "sim/core/input_error.h"
+#include "sim/core/utf8.h"
 
 namespace socnav::agents {
 namespace {
@@ -58,7 +60,13 @@ std::unique_ptr<Policy> make_policy(const std::string& name, const scenarios::Po
     if (n == name) return factory(own, scenario, options);
   std::string known;
   for (const auto& n : policy_names()) known += (known.empty() ? "" : ", ") + n;
-  throw std::invalid_argument("unknown policy '" + name + "' (known: " + known + ")");
+  const std::string message = "unknown policy '" + name + "' (known: " + known + ")";
+  // The scenario's own policy: say where it is written. A --policy name: one escaped line.
+  if (spec.name == name && !spec.params.where.file.empty()) {
+    throw InputError(spec.params.where,
+                     (spec.params.path.empty() ? "policy" : spec.params.path) + ": " + message);
+  }
+  throw std::invalid_argument(sim::escape_for_message(message));
 }
 
 }  // namespace socnav::agents

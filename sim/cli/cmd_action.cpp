@@ -7,6 +7,8 @@
 
 #include "agents/action.h"
 #include "sim/cli/command.h"
+#include "sim/core/input_error.h"
+#include "sim/core/utf8.h"
 
 namespace socnav::cli {
 namespace {
@@ -43,6 +45,18 @@ CommandRegistrar reg("action", [](CLI::App& app) -> std::function<int()> {
   auto* list = cmd->add_subcommand("list", "Every action and its canonical sentence (JSON)");
   return [parse, list, texts] {
     if (parse->parsed()) {
+      // Answers are text: refuse bytes that are not UTF-8 (the JSON output could not hold them).
+      for (size_t i = 0; i < texts->size(); ++i) {
+        const std::string& t = (*texts)[i];
+        size_t bad = sim::utf8_invalid_offset(t);
+        if (bad != std::string::npos) {
+          char byte[8];
+          std::snprintf(byte, sizeof byte, "0x%02X", static_cast<unsigned char>(t[bad]));
+          throw InputError({"text " + std::to_string(i + 1), 0, 0},
+                           std::string("invalid UTF-8 at byte ") + std::to_string(bad + 1) + " (" +
+                               byte + "): '" + t + "'");
+        }
+      }
       if (texts->size() == 1) {
         std::printf("%s\n", parse_json(texts->front()).dump(2).c_str());
       } else {

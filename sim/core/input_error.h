@@ -1,9 +1,13 @@
 #pragma once
 // Bad input from outside (YAML, CSV, weights, tokenizer files) is thrown as InputError inside a
 // module and printed once at the CLI boundary as "socnav: error: FILE:LINE:COL: message", exit 2.
+// The message echoes input (a path, a scalar, a key), so it is escaped here once: one line, valid
+// UTF-8, whatever bytes the input held.
 #include <cstddef>
 #include <stdexcept>
 #include <string>
+
+#include "sim/core/utf8.h"
 
 namespace socnav {
 
@@ -38,8 +42,9 @@ inline SourceLocation json_error_location(const std::string& file, const std::st
 class InputError : public std::runtime_error {
  public:
   InputError(SourceLocation where, const std::string& message)
-      : std::runtime_error(where.str() + ": " + message), where_(std::move(where)),
-        message_(message) {}
+      : std::runtime_error(sim::escape_for_message(where.str()) + ": " +
+                           sim::escape_for_message(message)),
+        where_(std::move(where)), message_(sim::escape_for_message(message)) {}
   const SourceLocation& where() const { return where_; }
   const std::string& message() const { return message_; }
 
