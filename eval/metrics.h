@@ -111,8 +111,8 @@ struct MetricProfile {
 };
 
 inline constexpr const char* kDefaultProfile = "socnav";
-// socnav (default), hunav, socnavbench, crowdnav, sean, francis. Unknown names throw
-// std::invalid_argument listing the known ones.
+// socnav (default), hunav, hunav-behaviours, socnavbench, crowdnav, sean, francis. Unknown names
+// throw std::invalid_argument listing the known ones.
 const MetricProfile& metric_profile(const std::string& name);
 std::vector<std::string> metric_profile_names();
 

@@ -19,30 +19,66 @@ MetricProfile socnav_profile() {
 MetricProfile hunav_profile() {
   MetricProfile p;
   p.name = "hunav";
-  p.description = "HuNavSim hunav_evaluator (hunav_metrics.py, sfm.py; humble afa9743): its "
-                  "names, one sample per logged step, the evaluator's 0.2 m goal radius";
+  p.description =
+      "HuNavSim hunav_evaluator (hunav_metrics.py, sfm.py; humble afa9743): its "
+      "names, one sample per logged step, the evaluator's 0.2 m goal radius";
   p.params.goal_radius = 0.2;  // hunav_evaluator_node.py sets it on the robot's goal
-  for (const char* name :
-       {"time_to_reach_goal", "path_length", "cumulative_heading_changes",
-        "avg_distance_to_closest_person", "minimum_distance_to_people",
-        "maximum_distance_to_people", "intimate_space_intrusions", "personal_space_intrusions",
-        "social_space_intrusions", "group_intimate_space_intrusions",
-        "group_personal_space_intrusions", "group_social_space_intrusions", "completed",
-        "minimum_distance_to_target", "final_distance_to_target", "robot_on_person_collision",
-        "person_on_robot_collision", "time_not_moving", "avg_robot_linear_speed",
-        "avg_robot_angular_speed", "avg_acceleration", "avg_overacceleration",
-        "avg_pedestrian_velocity", "avg_closest_pedestrian_velocity", "social_force_on_agents",
-        "social_force_on_robot", "social_work", "obstacle_force_on_robot",
-        "obstacle_force_on_agents"})
+  for (const char* name : {"time_to_reach_goal",
+                           "path_length",
+                           "cumulative_heading_changes",
+                           "avg_distance_to_closest_person",
+                           "minimum_distance_to_people",
+                           "maximum_distance_to_people",
+                           "intimate_space_intrusions",
+                           "personal_space_intrusions",
+                           "social_space_intrusions",
+                           "group_intimate_space_intrusions",
+                           "group_personal_space_intrusions",
+                           "group_social_space_intrusions",
+                           "completed",
+                           "minimum_distance_to_target",
+                           "final_distance_to_target",
+                           "robot_on_person_collision",
+                           "person_on_robot_collision",
+                           "time_not_moving",
+                           "avg_robot_linear_speed",
+                           "avg_robot_angular_speed",
+                           "avg_acceleration",
+                           "avg_overacceleration",
+                           "avg_pedestrian_velocity",
+                           "avg_closest_pedestrian_velocity",
+                           "social_force_on_agents",
+                           "social_force_on_robot",
+                           "social_work",
+                           "obstacle_force_on_robot",
+                           "obstacle_force_on_agents"})
     p.outputs.push_back({name, std::string("hunav.") + name});
+  return p;
+}
+
+// HuNavSim's per-behaviour files (metrics_beh_N.txt): every hunav output over the people of one
+// behaviour (1 regular ... 6 threatening), under "beh_N.<output>".
+MetricProfile hunav_behaviours_profile() {
+  MetricProfile p = hunav_profile();
+  p.name = "hunav-behaviours";
+  p.description =
+      "HuNavSim's metrics_beh_N files: the hunav outputs over the people of each "
+      "behaviour (reaction) 1..6, NaN where HuNavSim writes no file";
+  std::vector<ProfileOutput> all;
+  for (int beh = 1; beh <= 6; ++beh)
+    for (const auto& o : p.outputs)
+      all.push_back({"beh_" + std::to_string(beh) + "." + o.name,
+                     "hunav.beh_" + std::to_string(beh) + "." + o.name});
+  p.outputs = std::move(all);
   return p;
 }
 
 MetricProfile socnavbench_profile() {
   MetricProfile p;
   p.name = "socnavbench";
-  p.description = "SocNavBench 2724ea8 (metrics_sim_utils.py): 0.3 m goal radius, contacts "
-                  "recounted per person after a 1 s cool-down, success after person collisions";
+  p.description =
+      "SocNavBench 2724ea8 (metrics_sim_utils.py): 0.3 m goal radius, contacts "
+      "recounted per person after a 1 s cool-down, success after person collisions";
   p.params.goal_radius = 0.3;
   p.params.collision_distance = 0;  // _collision_in_group: d_c < r_r + r_k, every step
   p.params.collision_cooldown = 1.0;
@@ -81,9 +117,10 @@ MetricProfile socnavbench_profile() {
 MetricProfile crowdnav_profile() {
   MetricProfile p;
   p.name = "crowdnav";
-  p.description = "CrowdNav 20d6780 (crowd_sim.py step, explorer.py run_k_episodes): goal within "
-                  "r_r, collision on the step's closest approach, danger d_s < 0.2 m on "
-                  "non-terminal steps, timeout at limit - 1 s, discounted reward";
+  p.description =
+      "CrowdNav 20d6780 (crowd_sim.py step, explorer.py run_k_episodes): goal within "
+      "r_r, collision on the step's closest approach, danger d_s < 0.2 m on "
+      "non-terminal steps, timeout at limit - 1 s, discounted reward";
   p.params.goal_radius = 0;  // the robot radius
   p.params.collision_distance = 0;
   p.params.danger_distance = 0.2;  // env.config [reward] discomfort_dist
@@ -103,8 +140,9 @@ MetricProfile crowdnav_profile() {
 MetricProfile sean_profile() {
   MetricProfile p;
   p.name = "sean";
-  p.description = "SEAN 2.0: completion within 1.2 m, distance violations by who moved, path "
-                  "irregularity in degrees, time not moving (< 0.01 m per 1 s)";
+  p.description =
+      "SEAN 2.0: completion within 1.2 m, distance violations by who moved, path "
+      "irregularity in degrees, time not moving (< 0.01 m per 1 s)";
   p.params.goal_radius = 1.2;
   p.params.personal_radius = 1.2;
   p.params.still_window = 1.0;
@@ -132,8 +170,9 @@ MetricProfile sean_profile() {
 MetricProfile francis_profile() {
   MetricProfile p;
   p.name = "francis";
-  p.description = "Francis et al. 2023 guideline metrics as robot_sf implements them: failure to "
-                  "progress 0.1 m / 5 s, stalled < 0.05 m/s, space compliance d_c >= 0.5 m";
+  p.description =
+      "Francis et al. 2023 guideline metrics as robot_sf implements them: failure to "
+      "progress 0.1 m / 5 s, stalled < 0.05 m/s, space compliance d_c >= 0.5 m";
   p.params.stall_speed = 0.05;
   p.params.progress_window = 5;
   p.params.progress_min = 0.1;
@@ -171,9 +210,9 @@ MetricProfile francis_profile() {
 }
 
 const std::vector<MetricProfile>& profiles() {
-  static const std::vector<MetricProfile> all = {socnav_profile(),   hunav_profile(),
-                                                 socnavbench_profile(), crowdnav_profile(),
-                                                 sean_profile(),     francis_profile()};
+  static const std::vector<MetricProfile> all = {
+      socnav_profile(),   hunav_profile(), hunav_behaviours_profile(), socnavbench_profile(),
+      crowdnav_profile(), sean_profile(),  francis_profile()};
   return all;
 }
 

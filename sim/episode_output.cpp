@@ -70,6 +70,10 @@ nlohmann::json episode_summary(const scenarios::Scenario& scenario, const RunOpt
   for (const auto& seg : scenario.map.collision_segments())
     walls.push_back({seg.a.x(), seg.a.y(), seg.b.x(), seg.b.y()});
   j["walls"] = walls;
+  nlohmann::json people = nlohmann::json::array();  // p<k> of trajectory.csv
+  for (const auto& a : result.log.attributes)
+    people.push_back({{"radius", a.radius}, {"reaction", a.reaction}});
+  j["people"] = people;
   nlohmann::json events = nlohmann::json::array();
   for (const auto& e : result.log.events) {
     nlohmann::json ev = {{"t", e.t}, {"kind", to_string(e.kind)}};

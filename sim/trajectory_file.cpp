@@ -2,10 +2,9 @@
 
 #include <cmath>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <sstream>
-
-#include <nlohmann/json.hpp>
 
 #include "sim/core/csv.h"
 #include "sim/core/input_error.h"
@@ -38,15 +37,23 @@ Layout read_header(const std::vector<CsvField>& header, const std::string& file,
   for (size_t i = 0; i < header.size(); ++i) {
     const std::string& name = header[i].text;
     auto fail = [&](const std::string& m) { throw InputError({file, line, header[i].column}, m); };
-    if (!seen.emplace(name, static_cast<int>(i)).second) fail("column '" + name + "' appears twice");
+    if (!seen.emplace(name, static_cast<int>(i)).second)
+      fail("column '" + name + "' appears twice");
     int index = static_cast<int>(i);
-    if (name == "t") l.t = index;
-    else if (name == "robot_x") l.x = index;
-    else if (name == "robot_y") l.y = index;
-    else if (name == "robot_theta") l.theta = index;
-    else if (name == "robot_v") l.v = index;
-    else if (name == "robot_w") l.w = index;
-    else if (name.size() > 1 && name[0] == 'p' && std::isdigit(static_cast<unsigned char>(name[1]))) {
+    if (name == "t")
+      l.t = index;
+    else if (name == "robot_x")
+      l.x = index;
+    else if (name == "robot_y")
+      l.y = index;
+    else if (name == "robot_theta")
+      l.theta = index;
+    else if (name == "robot_v")
+      l.v = index;
+    else if (name == "robot_w")
+      l.w = index;
+    else if (name.size() > 1 && name[0] == 'p' &&
+             std::isdigit(static_cast<unsigned char>(name[1]))) {
       size_t underscore = name.find('_');
       std::string number = name.substr(1, underscore - 1);
       if (underscore == std::string::npos || number.size() > 6 ||
@@ -54,7 +61,8 @@ Layout read_header(const std::vector<CsvField>& header, const std::string& file,
           !is_person_column(name.substr(underscore + 1)))
         continue;  // not one of ours: other tools may add columns
       size_t k = std::stoul(number);
-      if (k >= kMaxPeople) fail("person index " + number + " is over " + std::to_string(kMaxPeople));
+      if (k >= kMaxPeople)
+        fail("person index " + number + " is over " + std::to_string(kMaxPeople));
       if (l.people.size() <= k) l.people.resize(k + 1);
       l.people[k][name.substr(underscore + 1)] = index;
     }
@@ -84,7 +92,8 @@ void derive_missing(EpisodeLog& log, const Layout& l) {
     size_t a = i > 0 ? i - 1 : 0, b = i > 0 ? i : std::min<size_t>(1, s.size() - 1);
     Vec2 d(s[b].robot.pose.x - s[a].robot.pose.x, s[b].robot.pose.y - s[a].robot.pose.y);
     if (l.theta < 0)
-      s[i].robot.pose.theta = d.norm() > 1e-9 ? std::atan2(d.y(), d.x()) : (i ? s[i - 1].robot.pose.theta : 0);
+      s[i].robot.pose.theta =
+          d.norm() > 1e-9 ? std::atan2(d.y(), d.x()) : (i ? s[i - 1].robot.pose.theta : 0);
     if (l.v < 0) s[i].robot.v = b > a ? d.norm() / dt : 0;
   }
   if (l.w < 0)
@@ -136,7 +145,8 @@ EpisodeLog parse_trajectory_csv(const std::string& text, const std::string& file
     }
     const Layout& l = *layout;
     if (fields.size() != l.fields) {
-      int column = fields.size() > l.fields ? fields[l.fields].column : static_cast<int>(line.size()) + 1;
+      int column =
+          fields.size() > l.fields ? fields[l.fields].column : static_cast<int>(line.size()) + 1;
       throw InputError({file, line_no, column}, "expected " + std::to_string(l.fields) +
                                                     " fields as in the header, got " +
                                                     std::to_string(fields.size()));
@@ -210,9 +220,9 @@ EpisodeLog parse_trajectory_csv(const std::string& text, const std::string& file
     if (std::abs(s.front().t - log.dt) < 1e-9 * log.dt) log.dt = s.front().t;
     for (size_t i = 1; i < s.size(); ++i)
       if (std::abs((s[i].t - s[i - 1].t) - log.dt) > 0.01 * log.dt)
-        throw InputError({file, row_lines[i], 1},
-                         "rows must be evenly spaced in t (mean step " + std::to_string(log.dt) +
-                             " s, this one " + std::to_string(s[i].t - s[i - 1].t) + " s)");
+        throw InputError({file, row_lines[i], 1}, "rows must be evenly spaced in t (mean step " +
+                                                      std::to_string(log.dt) + " s, this one " +
+                                                      std::to_string(s[i].t - s[i - 1].t) + " s)");
   }
   derive_missing(log, *layout);
   return log;
@@ -240,8 +250,9 @@ EpisodeFacts episode_facts_from_json(const std::string& text, const std::string&
   };
   if (!j.is_object()) fail("(top level)", "an object");
   if (!j.contains("robot"))
-    fail("robot", "an object with radius, start, goal, goal_radius (episode.json from socnav "
-                  "0.1.0 before trajectories carried it? give --scenario)");
+    fail("robot",
+         "an object with radius, start, goal, goal_radius (episode.json from socnav "
+         "0.1.0 before trajectories carried it? give --scenario)");
   const auto& r = j["robot"];
   if (!r.is_object()) fail("robot", "an object");
   EpisodeFacts f;
@@ -292,10 +303,12 @@ EpisodeFacts episode_facts_from_json(const std::string& text, const std::string&
           ev.kind = k;
           kind_known = true;
         }
-      if (!kind_known) fail("events[].kind", "collision_person, collision_wall, goal_reached or timeout");
+      if (!kind_known)
+        fail("events[].kind", "collision_person, collision_wall, goal_reached or timeout");
       if (e.contains("person")) {
         double k = number(e["person"], "events[].person");
-        if (k < 0 || k != std::floor(k) || k >= kMaxPeople) fail("events[].person", "a person index");
+        if (k < 0 || k != std::floor(k) || k >= kMaxPeople)
+          fail("events[].person", "a person index");
         ev.other = static_cast<int>(k);
       }
       if (e.contains("robot_at_fault")) {
@@ -328,7 +341,8 @@ void derive_events(EpisodeLog& log, const eval::EpisodeInfo& info) {
         // The simulator's fault rule: the robot's speed toward the person against theirs.
         Vec2 e = (p.position - x).normalized();
         bool robot_fault = u.dot(e) >= -p.velocity.dot(e);
-        log.events.push_back({step.t, EventKind::kCollisionPerson, static_cast<int>(k), robot_fault});
+        log.events.push_back(
+            {step.t, EventKind::kCollisionPerson, static_cast<int>(k), robot_fault});
         if (!first) first = Outcome::kCollision;
       }
       touching[k] = now;

@@ -150,6 +150,7 @@ void Crowd::add_person(const scenarios::Component& behaviour, const std::string&
   attributes_.push_back(drawn ? *drawn
                               : sample_attributes(scenario_.crowd.attributes, overrides,
                                                   attribute_rng));
+  attributes_.back().reaction = reaction;
   BehaviourSetup setup;
   setup.base_dir = std::filesystem::path(scenario_.source_file).parent_path().string();
   setup.person_radius = attributes_.back().radius;
@@ -207,6 +208,12 @@ void Crowd::add_spawns(std::uint64_t seed, sim::Rng& attribute_rng) {
       long long count = s.has("count")
                             ? s.integer("count", 0, 0, 100000)
                             : std::llround(s.number("density", 0, 0, 10) * polygon_area(region));
+      if (count > 100000) {  // the bound on count:, for density: too (area <= (2e6 m)^2)
+        s.required("density").fail("density over this region's " +
+                                   std::to_string(std::llround(polygon_area(region))) +
+                                   " m^2 gives " + std::to_string(count) +
+                                   " people, more than 100000");
+      }
       for (long long n = 0; n < count; ++n) {
         sim::PersonAttributes probe =
             sample_attributes(scenario_.crowd.attributes, overrides, attribute_rng);

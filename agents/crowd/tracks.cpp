@@ -27,7 +27,8 @@ Tracks parse_tracks(const std::string& text, const std::string& file_name) {
     };
     double values[4];
     bool numeric = fields.size() == 4;
-    for (size_t k = 0; numeric && k < 4; ++k) numeric = sim::parse_finite_number(fields[k].text, values[k]);
+    for (size_t k = 0; numeric && k < 4; ++k)
+      numeric = sim::parse_finite_number(fields[k].text, values[k]);
     if (first_content && !numeric) {
       first_content = false;
       bool words = true;  // a header line has no numbers at all
@@ -63,7 +64,9 @@ Tracks parse_tracks(const std::string& text, const std::string& file_name) {
   return tracks;
 }
 
-Tracks load_tracks(const std::string& path) { return parse_tracks(sim::read_outside_file(path), path); }
+Tracks load_tracks(const std::string& path) {
+  return parse_tracks(sim::read_outside_file(path), path);
+}
 
 bool track_state(const std::vector<TrackSample>& track, double t, double time_scale,
                  sim::Vec2& position, sim::Vec2& velocity) {
@@ -80,8 +83,10 @@ bool track_state(const std::vector<TrackSample>& track, double t, double time_sc
   size_t lo = 1, hi = track.size() - 1;
   while (lo < hi) {
     size_t mid = (lo + hi) / 2;
-    if (track[mid].time < t) lo = mid + 1;
-    else hi = mid;
+    if (track[mid].time < t)
+      lo = mid + 1;
+    else
+      hi = mid;
   }
   k = lo;
   const TrackSample& a = track[k - 1];

@@ -5,7 +5,6 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-
 #include <nlohmann/json.hpp>
 
 #include "eval/metrics.h"
@@ -134,7 +133,8 @@ CommandRegistrar reg("score", [](CLI::App& app) -> std::function<int()> {
                   "from the geometry)")
       ->excludes(episode);
   auto* profile = cmd->add_option("--profile", a->profiles, "Profile (repeatable; default socnav)");
-  cmd->add_flag("--all-profiles", a->all_profiles, "Every profile, side by side")->excludes(profile);
+  cmd->add_flag("--all-profiles", a->all_profiles, "Every profile, side by side")
+      ->excludes(profile);
   cmd->add_option("--format", a->format, "text or json")->capture_default_str();
   return [a] { return run(*a); };
 });

@@ -16,7 +16,8 @@ std::vector<CsvField> split_csv_line(const std::string& line) {
       if (i >= line.size()) break;
     }
     size_t end = i;
-    while (end < line.size() && (comma ? line[end] != ',' : (line[end] != ' ' && line[end] != '\t')))
+    while (end < line.size() &&
+           (comma ? line[end] != ',' : (line[end] != ' ' && line[end] != '\t')))
       ++end;
     size_t b = i, e = end;  // trim spaces around comma-separated fields
     while (b < e && (line[b] == ' ' || line[b] == '\t')) ++b;

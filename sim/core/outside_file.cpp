@@ -18,8 +18,8 @@ std::string read_outside_file(const std::string& path, std::uintmax_t max_bytes)
   if (S_ISDIR(st.st_mode)) fail("is a folder, expected a file");
   if (!S_ISREG(st.st_mode)) fail("is not a regular file (a FIFO, socket or device?)");
   if (static_cast<std::uintmax_t>(st.st_size) > max_bytes)
-    fail("is " + std::to_string(st.st_size) + " bytes, more than the " +
-         std::to_string(max_bytes) + " this reader accepts");
+    fail("is " + std::to_string(st.st_size) + " bytes, more than the " + std::to_string(max_bytes) +
+         " this reader accepts");
   std::ifstream in(path, std::ios::binary);
   if (!in) fail(std::string("cannot open: ") + std::strerror(errno));
   std::ostringstream text;

@@ -38,6 +38,7 @@ struct PersonAttributes {
   bool bag = false;
   std::string shirt_name = "blue";     // colour word used in language
   std::string trousers_name = "dark";  // colour word used in language
+  std::string reaction = "regular";    // to the robot (agents/crowd/reactions.h); for metrics
 };
 
 struct PersonState {

@@ -21,7 +21,9 @@ using test_logs::m;
 // (1.26, -0.4, 0, 0); the person at x = 1.8: d_s = 0.25, 0.05, -0.01, -0.01.
 LogBuilder collision_episode() {
   LogBuilder b(0.5);
-  b.robot(1.0, 0, 0.0, 0.5, 0).robot(1.2, 0, -0.2, 0.3, -0.4).robot(1.26, 0, -0.4, 0.005, -0.4)
+  b.robot(1.0, 0, 0.0, 0.5, 0)
+      .robot(1.2, 0, -0.2, 0.3, -0.4)
+      .robot(1.26, 0, -0.4, 0.005, -0.4)
       .robot(1.26, 0, -0.4, 0.0, 0.0);
   b.person({1.8, 0}, {0, 0}, M_PI);
   b.info.start = {0, 0};
@@ -43,7 +45,7 @@ TEST(HunavProfile, CollisionEpisode) {
   // when they are equal (0 vs 0 in sample 4).
   EXPECT_EQ(m(h, "robot_on_person_collision"), 1);
   EXPECT_EQ(m(h, "person_on_robot_collision"), 0);
-  EXPECT_EQ(m(h, "minimum_distance_to_people"), 0.0);  // clamped
+  EXPECT_EQ(m(h, "minimum_distance_to_people"), 0.0);                 // clamped
   EXPECT_NEAR(m(h, "maximum_distance_to_people"), 0.8 - 0.3, 1e-12);  // d_c - r_r
   EXPECT_NEAR(m(h, "avg_distance_to_closest_person"), (0.25 + 0.05) / 4, 1e-12);
   EXPECT_DOUBLE_EQ(m(h, "intimate_space_intrusions"), 100.0);
@@ -110,6 +112,25 @@ TEST(HunavProfile, SpawningEpisode) {
   // later arrival inflates it (1 + 1 + 1 + 2) / (3 x 1).
   b.log.steps[0].people[0].active = true;
   EXPECT_NEAR(m(b.metrics("hunav"), "avg_pedestrian_velocity"), 5.0 / 3, 1e-12);
+}
+
+// HuNavSim's metrics_beh_N files: the same outputs over the people of one behaviour, none when a
+// sample has nobody of it.
+TEST(HunavProfile, PerBehaviourOutputs) {
+  LogBuilder b(0.5);
+  b.robot(0, 0).robot(0.5, 0);
+  b.person({2, 0}).person({0, 3});  // d_s at x = 0: 1.45 and 2.45 m; at x = 0.5: 0.95 and 2.49 m
+  b.log.attributes[0].reaction = "scared";
+  b.log.attributes[1].reaction = "regular";
+  b.info.goal = {5, 0};
+  MetricValues h = b.metrics("hunav-behaviours");
+  EXPECT_NEAR(m(h, "beh_4.minimum_distance_to_people"), 1.5 - 0.55, 1e-12);  // scared only
+  EXPECT_NEAR(m(h, "beh_1.minimum_distance_to_people"), 3 - 0.55, 1e-12);
+  EXPECT_NEAR(m(h, "beh_1.path_length"), 0.5, 1e-12);  // the robot's outputs are the same
+  EXPECT_TRUE(std::isnan(m(h, "beh_3.path_length")));   // nobody surprised: no file
+  // The scared person leaves before the last sample: HuNavSim writes no beh_4 file.
+  b.log.steps[1].people[0].active = false;
+  EXPECT_TRUE(std::isnan(m(b.metrics("hunav-behaviours"), "beh_4.minimum_distance_to_people")));
 }
 
 }  // namespace

@@ -97,9 +97,9 @@ TEST(Rescore, BrokenTrajectoriesAreLocatedErrors) {
   EXPECT_EQ(error_of(""), "bad.csv:1:1: empty file: expected a header line");
   EXPECT_EQ(error_of(head), "bad.csv:2:1: no rows after the header");
   EXPECT_EQ(error_of("t,robot_y\n0.1,0\n"), "bad.csv:1:1: missing column 'robot_x'");
-  EXPECT_EQ(error_of("t,robot_x,robot_y,robot_x\n"), "bad.csv:1:19: column 'robot_x' appears twice");
-  EXPECT_EQ(error_of("t,robot_x,robot_y,p3_x\n"),
-            "bad.csv:1:1: person p3 has no column 'p3_y'");
+  EXPECT_EQ(error_of("t,robot_x,robot_y,robot_x\n"),
+            "bad.csv:1:19: column 'robot_x' appears twice");
+  EXPECT_EQ(error_of("t,robot_x,robot_y,p3_x\n"), "bad.csv:1:1: person p3 has no column 'p3_y'");
   EXPECT_EQ(error_of(head + "0.1,0,0,1\n"),
             "bad.csv:2:10: expected 5 fields as in the header, got 4");
   EXPECT_EQ(error_of(head + "0.1,zero,0,1,1\n"),
@@ -108,8 +108,8 @@ TEST(Rescore, BrokenTrajectoriesAreLocatedErrors) {
             "bad.csv:2:7: expected a finite number for robot_y, got 'nan'");
   EXPECT_EQ(error_of(head + "0.1,1e300,0,1,1\n"), "bad.csv:2:5: robot_x out of range");
   EXPECT_EQ(error_of(head + "0.2,0,0,1,1\n0.1,0,0,1,1\n"), "bad.csv:3:1: t does not increase");
-  EXPECT_NE(error_of(head + "0.1,0,0,1,1\n0.2,0,0,1,1\n0.5,0,0,1,1\n").find(
-                "bad.csv:3:1: rows must be evenly spaced in t"),
+  EXPECT_NE(error_of(head + "0.1,0,0,1,1\n0.2,0,0,1,1\n0.5,0,0,1,1\n")
+                .find("bad.csv:3:1: rows must be evenly spaced in t"),
             std::string::npos);
   EXPECT_EQ(error_of("t,robot_x,robot_y,p0_x,p0_y,p0_active\n0.1,0,0,1,1,2\n"),
             "bad.csv:2:13: p0_active must be 0 or 1");
@@ -166,8 +166,7 @@ TEST(Rescore, OutsideFilesMustBeRegularAndBounded) {
   EXPECT_EQ(error_of_path(dir.string(), 100), dir.string() + ": is a folder, expected a file");
   const std::string big = (dir / "big.csv").string();
   std::ofstream(big) << std::string(101, 'x');
-  EXPECT_EQ(error_of_path(big, 100),
-            big + ": is 101 bytes, more than the 100 this reader accepts");
+  EXPECT_EQ(error_of_path(big, 100), big + ": is 101 bytes, more than the 100 this reader accepts");
   EXPECT_NE(error_of_path((dir / "missing").string(), 100).find("cannot open"), std::string::npos);
   // Through the CLI: exit 2, one line.
   const std::string cmd = std::string(SOCNAV_BINARY_DIR) + "/socnav score " + fifo + " 2>&1";
