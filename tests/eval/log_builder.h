@@ -16,7 +16,7 @@ struct LogBuilder {
   sim::EpisodeLog log;
   EpisodeInfo info;
   explicit LogBuilder(double dt) { log.dt = dt; }
-  LogBuilder& robot(double x, double y, double theta = 0, double v = 0, double w = 0) {
+  LogBuilder& robot(double x, double y = 0, double theta = 0, double v = 0, double w = 0) {
     sim::StepRecord s;
     s.t = static_cast<double>(log.steps.size() + 1) * log.dt;
     s.robot.pose = {x, y, theta};
@@ -41,6 +41,17 @@ struct LogBuilder {
     a.radius = radius;
     log.attributes.push_back(a);
     return *this;
+  }
+  // Adds person k with position pos(i) and the same logged velocity at every log step i so far.
+  template <class PositionAt>
+  LogBuilder& person_path(PositionAt pos, Vec2 v = {0, 0}, double radius = 0.25) {
+    person({0, 0}, v, 0, -1, radius);
+    for (size_t i = 0; i < log.steps.size(); ++i) log.steps[i].people.back().position = pos(i);
+    return *this;
+  }
+  // A person contact blamed on the robot.
+  LogBuilder& contact(double t, int person) {
+    return event(t, sim::EventKind::kCollisionPerson, person, true);
   }
   LogBuilder& event(double t, sim::EventKind kind, int other = -1, bool fault = false) {
     log.events.push_back({t, kind, other, fault});

@@ -6,64 +6,23 @@
 #include <cmath>
 
 #include "eval/metrics.h"
+#include "log_builder.h"
 
 namespace socnav::eval {
 namespace {
 
 using sim::Vec2;
 
-// Robot samples at t = dt, 2 dt, ...; people added to every step so far.
-struct ToolLog {
-  sim::EpisodeLog log;
-  EpisodeInfo info;
-  explicit ToolLog(double dt) {
-    log.dt = dt;
-    info.robot_radius = 0.3;
-    info.max_speed = 1.0;
-  }
-  ToolLog& robot(double x, double y = 0) {
-    sim::StepRecord s;
-    s.t = static_cast<double>(log.steps.size() + 1) * log.dt;
-    s.robot.pose = {x, y, 0};
-    log.steps.push_back(s);
-    return *this;
-  }
-  // Person with position pos(i) and logged velocity vel at log step i.
-  template <class P>
-  ToolLog& person(P pos, Vec2 vel = {0, 0}, double radius = 0.25) {
-    for (size_t i = 0; i < log.steps.size(); ++i) {
-      sim::PersonState ps;
-      ps.id = static_cast<int>(log.steps[i].people.size());
-      ps.position = pos(i);
-      ps.velocity = vel;
-      log.steps[i].people.push_back(ps);
-    }
-    sim::PersonAttributes a;
-    a.radius = radius;
-    log.attributes.push_back(a);
-    return *this;
-  }
-  ToolLog& contact(double t, int person) {
-    log.events.push_back({t, sim::EventKind::kCollisionPerson, person, true});
-    return *this;
-  }
-  MetricValues metrics(const std::string& profile) { return compute_metrics(log, info, profile); }
-};
-
-double m(const MetricValues& v, const std::string& name) {
-  for (const auto& [n, x] : v)
-    if (n == name) return x;
-  ADD_FAILURE() << "no metric " << name;
-  return 0;
-}
+using test_logs::LogBuilder;
+using test_logs::m;
 
 // Robot creeping +x at 0.4 m/s (0.1 m per 0.25 s step) into a still person at (1.2, 0):
 // r_r + r_k = 0.55, so the closest approach of step i is 1.2 - 0.1 (i + 1) - 0.55:
 // 0.55 0.45 0.35 0.25 0.15 0.05 -0.05 -> Danger at steps 4 and 5, Collision at step 6.
-ToolLog crowdnav_collision_episode() {
-  ToolLog b(0.25);
+LogBuilder crowdnav_collision_episode() {
+  LogBuilder b(0.25);
   for (int i = 1; i <= 7; ++i) b.robot(0.1 * i);
-  b.person([](size_t) { return Vec2(1.2, 0); });
+  b.person_path([](size_t) { return Vec2(1.2, 0); });
   b.info.goal = {5, 0};
   b.info.time_limit = 25;
   b.contact(1.75, 0);
@@ -72,7 +31,7 @@ ToolLog crowdnav_collision_episode() {
 }
 
 TEST(CrowdNavProfile, CollisionEpisodeLeavesTheCollisionStepOutOfDanger) {
-  ToolLog b = crowdnav_collision_episode();
+  LogBuilder b = crowdnav_collision_episode();
   MetricValues c = b.metrics("crowdnav");
   EXPECT_EQ(m(c, "success"), 0);
   EXPECT_EQ(m(c, "collision"), 1);
@@ -82,8 +41,8 @@ TEST(CrowdNavProfile, CollisionEpisodeLeavesTheCollisionStepOutOfDanger) {
   EXPECT_NEAR(m(c, "danger_frequency"), 2.0 / 7.0, 1e-12);
   EXPECT_NEAR(m(c, "min_separation_in_danger"), (0.15 + 0.05) / 2, 1e-9);
   // Rewards: (0.15 - 0.2) 0.5 0.25, (0.05 - 0.2) 0.5 0.25, -0.25; discount 0.9^(t 0.25 1).
-  double reward = -0.00625 * std::pow(0.9, 1.0) - 0.01875 * std::pow(0.9, 1.25) -
-                  0.25 * std::pow(0.9, 1.5);
+  double reward =
+      -0.00625 * std::pow(0.9, 1.0) - 0.01875 * std::pow(0.9, 1.25) - 0.25 * std::pow(0.9, 1.5);
   EXPECT_NEAR(m(c, "total_reward"), reward, 1e-9);
   // socnav's own danger metrics count every step closer than 0.2 m, the contact step too.
   MetricValues s = b.metrics("socnav");
@@ -95,9 +54,9 @@ TEST(CrowdNavProfile, DangerIsTheClosestApproachAlongTheStep) {
   // A person crossing 0.7 m from a still robot at 2 m/s: the end-of-step samples (x = -1.5,
   // -0.5, 0.5, 1.5) stay at d_s = hypot(0.5, 0.7) - 0.55 = 0.31 m, but step 2 sweeps past at
   // 0.7 m (d_s = 0.15 m) from its start-of-step state.
-  ToolLog b(0.5);
+  LogBuilder b(0.5);
   for (int i = 0; i < 4; ++i) b.robot(0);
-  b.person([](size_t i) { return Vec2(-1.5 + static_cast<double>(i), 0.7); }, {2, 0});
+  b.person_path([](size_t i) { return Vec2(-1.5 + static_cast<double>(i), 0.7); }, {2, 0});
   b.info.goal = {5, 0};
   MetricValues c = b.metrics("crowdnav");
   EXPECT_NEAR(m(c, "danger_frequency"), 1.0 / 4.0, 1e-12);  // no terminal step: 4 steps
@@ -108,7 +67,7 @@ TEST(CrowdNavProfile, DangerIsTheClosestApproachAlongTheStep) {
 
 TEST(CrowdNavProfile, TimesOutOneSecondBeforeTheLimit) {
   // Goal reached on the step that starts at t = 1.0 s.
-  ToolLog b(0.5);
+  LogBuilder b(0.5);
   b.robot(0.5).robot(1.0).robot(2.0);
   b.info.goal = {2, 0};
   b.info.time_limit = 2;  // step() times out once global_time >= 2 - 1
@@ -125,9 +84,9 @@ TEST(CrowdNavProfile, TimesOutOneSecondBeforeTheLimit) {
 }
 
 TEST(SocNavBenchProfile, TwoPeopleTouchedWithinOneSecondAreTwoCollisions) {
-  ToolLog b(0.25);
+  LogBuilder b(0.25);
   for (int i = 0; i < 12; ++i) b.robot(0);
-  b.person([](size_t) { return Vec2(3, 0); }).person([](size_t) { return Vec2(0, 3); });
+  b.person_path([](size_t) { return Vec2(3, 0); }).person_path([](size_t) { return Vec2(0, 3); });
   b.info.goal = {5, 0};
   b.contact(0.5, 0).contact(1.0, 1);  // 0.5 s apart, two people
   b.contact(1.25, 0);                 // person 0 again, inside its own 1 s window
@@ -142,10 +101,10 @@ TEST(SocNavBenchProfile, ContactIsRecountedEachSecondAndOncePerStep) {
   // Person 0 overlaps the robot (d_c = 0.4 < 0.55) for 10 steps of 0.25 s: SocNavBench counts
   // it at 0.25, 1.25 and 2.25 s. Person 1 overlaps only at the first step, together with
   // person 0: the robot's check returns at the first person, so that step counts once.
-  ToolLog b(0.25);
+  LogBuilder b(0.25);
   for (int i = 0; i < 10; ++i) b.robot(0);
-  b.person([](size_t) { return Vec2(0.4, 0); });
-  b.person([](size_t i) { return i == 0 ? Vec2(-0.4, 0) : Vec2(-3, 0); });
+  b.person_path([](size_t) { return Vec2(0.4, 0); });
+  b.person_path([](size_t i) { return i == 0 ? Vec2(-0.4, 0) : Vec2(-3, 0); });
   b.info.goal = {5, 0};
   MetricValues s = b.metrics("socnavbench");
   EXPECT_EQ(m(s, "pedestrian_collisions"), 3);
@@ -162,9 +121,9 @@ TEST(SocNavBenchProfile, ContactIsRecountedEachSecondAndOncePerStep) {
 }
 
 TEST(SocNavBenchProfile, ArrivalAfterAPedestrianCollisionIsASuccess) {
-  ToolLog b(0.5);
+  LogBuilder b(0.5);
   b.robot(0.5).robot(1.0).robot(1.9);
-  b.person([](size_t) { return Vec2(3, 3); });
+  b.person_path([](size_t) { return Vec2(3, 3); });
   b.info.goal = {2, 0};
   b.contact(0.5, 0);
   MetricValues s = b.metrics("socnavbench");
@@ -187,9 +146,9 @@ TEST(SocNavBenchProfile, TimeToCollisionFromFiniteDifferences) {
   // Step 0: person velocity 0 (first sample), robot velocity index -1 = 0.5: 3.2 / 0.5 = 6.4.
   // Step 1: robot 1 (lagged), person -1: (2.5 - 0.3) / 2 = 1.1.
   // Step 2: robot 1 (lagged; 0.5 unlagged), person -1: (1.75 - 0.3) / 2 = 0.725.
-  ToolLog b(0.5);
+  LogBuilder b(0.5);
   b.robot(0.5).robot(1.0).robot(1.25);
-  b.person([](size_t i) { return Vec2(4.0 - 0.5 * static_cast<double>(i), 0); });
+  b.person_path([](size_t i) { return Vec2(4.0 - 0.5 * static_cast<double>(i), 0); });
   b.info.goal = {5, 0};
   MetricValues s = b.metrics("socnavbench");
   EXPECT_NEAR(m(s, "time_to_collision_min"), 0.725, 1e-12);
@@ -200,7 +159,7 @@ TEST(SocNavBenchProfile, PathIrregularityAsCodedMeasuresAgainstThePositionVector
   // Samples (1, 0) and (1, 1), heading 0, goal (1, 2) not reached: the shipped formula takes
   // the angle between g - x and x: pi/2 and pi/4; the intent (ray to the goal vs heading) is
   // pi/2 at both.
-  ToolLog b(0.5);
+  LogBuilder b(0.5);
   b.robot(1, 1);
   b.info.start = {1, 0};
   b.info.goal = {1, 2};
