@@ -55,7 +55,7 @@ INSTANTIATE_TEST_SUITE_P(Models, HeadOn, ::testing::Values("sfm", "orca"));
 
 // RVO2's examples/Circle.cc: n agents on a circle, each heading for the antipode. `jitter`
 // (rad) displaces agent i by i * jitter along the circle to break perfect symmetry (in exact
-// symmetry ORCA can deadlock; RVO2's float rounding usually breaks it).
+// symmetry ORCA can deadlock, in stock float RVO2 too: docs/crowd.md).
 struct CircleRun {
   int steps = 0;
   bool all_arrived = false;
@@ -110,7 +110,7 @@ CircleRun run_circle(int n, double circle_radius, double jitter, int max_steps) 
 
 TEST(Orca, SmallCircleKeepsEveryPairSeparated) {
   // 12 agents on a 30 m circle, slightly irregular: room to get round each other, no pair
-  // overlaps (in a perfectly regular ring ORCA deadlocks; RVO2's float rounding hides that).
+  // overlaps (in a perfectly regular ring ORCA deadlocks, as stock RVO2 does on its circle).
   CircleRun r = run_circle(12, 30, 0.03, 2000);
   EXPECT_TRUE(r.all_arrived);
   EXPECT_GE(r.closest, 3.0 - 0.01) << "within 1 cm (the LP's fallback on rounding)";
