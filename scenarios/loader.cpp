@@ -436,7 +436,7 @@ void check_geometry(const Scenario& s, const Value& doc) {
 }
 
 // A chain of extends: longer than this is refused (a cycle is caught earlier, by name).
-constexpr size_t kMaxExtendsDepth = 32;
+constexpr size_t kMaxExtendsDepth = 16;
 
 // The identity of a file for cycle detection; never throws (an over-long path or a symlink loop
 // has been refused by read_outside_file before this is asked).

@@ -43,25 +43,26 @@ void check_text(const std::string& text, const std::string& file) {
 }
 
 // A pass over the parser's event stream before any tree is built: nesting depth, and the node
-// count once every alias is expanded (an alias costs the size of what it names), so a
-// "billion laughs" file is refused at the alias that crosses the limit, in linear time.
+// count and scalar bytes once every alias is expanded (an alias costs the size of what it
+// names), so a "billion laughs" file is refused at the alias that crosses a limit, in linear
+// time.
 class LimitCheck : public YAML::EventHandler {
  public:
   explicit LimitCheck(const std::string& file) : file_(file) {}
 
   void OnDocumentStart(const YAML::Mark&) override {}
   void OnDocumentEnd() override {}
-  void OnNull(const YAML::Mark& mark, YAML::anchor_t anchor) override { leaf(mark, anchor); }
+  void OnNull(const YAML::Mark& mark, YAML::anchor_t anchor) override { leaf(mark, anchor, 0); }
   void OnScalar(const YAML::Mark& mark, const std::string&, YAML::anchor_t anchor,
-                const std::string&) override {
-    leaf(mark, anchor);
+                const std::string& value) override {
+    leaf(mark, anchor, static_cast<long long>(value.size()));
   }
   void OnAlias(const YAML::Mark& mark, YAML::anchor_t anchor) override {
     for (const auto& f : open_)
       if (f.anchor == anchor && anchor != YAML::NullAnchor)
         fail(mark, "alias refers to a node that contains it (a cycle)");
     auto it = sizes_.find(anchor);
-    add(mark, it == sizes_.end() ? 1 : it->second);
+    add(mark, it == sizes_.end() ? Size{1, 0} : it->second);
   }
   void OnSequenceStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t anchor,
                        YAML::EmitterStyle::value) override {
@@ -75,46 +76,71 @@ class LimitCheck : public YAML::EventHandler {
   void OnMapEnd() override { end(); }
 
  private:
+  struct Size {
+    long long nodes = 0;
+    long long bytes = 0;  // scalar text
+  };
   struct Open {
     YAML::anchor_t anchor;
-    long long first;  // nodes_ before this collection
+    Size before;  // total_ before this collection
   };
 
   [[noreturn]] void fail(const YAML::Mark& mark, const std::string& message) const {
     throw InputError(location_of(file_, mark), message);
   }
-  void add(const YAML::Mark& mark, long long n) {
-    nodes_ += n;
-    if (nodes_ > kMaxYamlNodes) {
+  void add(const YAML::Mark& mark, Size n) {
+    total_.nodes += n.nodes;
+    total_.bytes += n.bytes;
+    if (total_.nodes > kMaxYamlNodes) {
       fail(mark, "more than " + std::to_string(kMaxYamlNodes) +
                      " YAML nodes once aliases are expanded (an alias bomb?)");
     }
+    if (total_.bytes > kMaxYamlExpandedBytes) {
+      fail(mark, "more than " + std::to_string(kMaxYamlExpandedBytes) +
+                     " bytes of YAML text once aliases are expanded (an alias bomb?)");
+    }
   }
-  void leaf(const YAML::Mark& mark, YAML::anchor_t anchor) {
-    add(mark, 1);
-    if (anchor != YAML::NullAnchor) sizes_[anchor] = 1;
+  void leaf(const YAML::Mark& mark, YAML::anchor_t anchor, long long bytes) {
+    add(mark, {1, bytes});
+    if (anchor != YAML::NullAnchor) sizes_[anchor] = {1, bytes};
   }
   void start(const YAML::Mark& mark, YAML::anchor_t anchor) {
     if (static_cast<int>(open_.size()) >= kMaxYamlDepth) {
       fail(mark, "YAML nested deeper than " + std::to_string(kMaxYamlDepth) + " levels");
     }
-    open_.push_back({anchor, nodes_});
-    add(mark, 1);
+    open_.push_back({anchor, total_});
+    add(mark, {1, 0});
   }
   void end() {
     Open f = open_.back();
     open_.pop_back();
-    if (f.anchor != YAML::NullAnchor) sizes_[f.anchor] = nodes_ - f.first;
+    if (f.anchor != YAML::NullAnchor) {
+      sizes_[f.anchor] = {total_.nodes - f.before.nodes, total_.bytes - f.before.bytes};
+    }
   }
 
   const std::string& file_;
   std::vector<Open> open_;
-  std::unordered_map<YAML::anchor_t, long long> sizes_;
-  long long nodes_ = 0;
+  std::unordered_map<YAML::anchor_t, Size> sizes_;
+  Size total_;
 };
 
-Value convert(const YAML::Node& node, const std::string& file, const std::string& path,
+// Key paths ("crowd.people[2].speed") are stored on every node: bound their total too, as a long
+// key deep in a document is repeated on every node below it.
+struct ConvertBudget {
+  const std::string& file;
+  long long path_bytes = 0;
+};
+
+Value convert(const YAML::Node& node, ConvertBudget& budget, const std::string& path,
               const SourceLocation& fallback) {
+  const std::string& file = budget.file;
+  budget.path_bytes += static_cast<long long>(path.size());
+  if (budget.path_bytes > kMaxYamlExpandedBytes) {
+    throw InputError(node.Mark().line >= 0 ? location_of(file, node.Mark()) : fallback,
+                     "YAML too large once expanded (key paths over " +
+                         std::to_string(kMaxYamlExpandedBytes) + " bytes)");
+  }
   Value v;
   // Empty documents and empty values have no mark of their own: use the enclosing one.
   v.where = node.Mark().line >= 0 ? location_of(file, node.Mark()) : fallback;
@@ -129,7 +155,7 @@ Value convert(const YAML::Node& node, const std::string& file, const std::string
       v.kind = Value::Kind::kList;
       size_t i = 0;
       for (const auto& item : node) {
-        v.list.push_back(convert(item, file, path + "[" + std::to_string(i++) + "]", v.where));
+        v.list.push_back(convert(item, budget, path + "[" + std::to_string(i++) + "]", v.where));
       }
       break;
     }
@@ -149,7 +175,10 @@ Value convert(const YAML::Node& node, const std::string& file, const std::string
         }
         SourceLocation key_at = location_of(file, kv.first.Mark());
         v.map.emplace_back(key,
-                           convert(kv.second, file, path.empty() ? key : path + "." + key, key_at));
+                           convert(kv.second, budget, path.empty() ? key : path + "." + key, key_at));
+        // An empty value's mark is wherever the parser stopped (the next line, or past the end):
+        // name its key instead.
+        if (v.map.back().second.is_null()) v.map.back().second.where = key_at;
       }
       break;
     }
@@ -370,7 +399,10 @@ Value parse_yaml(const std::string& text, const std::string& file_name) {
                                          : SourceLocation{file_name, 1, 1};
     throw InputError(at, "malformed YAML: " + e.msg);
   }
-  return convert(root, file_name, "", {file_name, 1, 1});
+  ConvertBudget budget{file_name};
+  Value doc = convert(root, budget, "", {file_name, 1, 1});
+  if (doc.is_null()) doc.where = {file_name, 1, 1};  // an empty document: its start
+  return doc;
 }
 
 std::string read_named_file(const Value& at, const std::string& path, const std::string& prefix,

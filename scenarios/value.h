@@ -17,6 +17,7 @@ namespace socnav::scenarios {
 inline constexpr std::uintmax_t kMaxYamlBytes = std::uintmax_t{16} << 20;  // per file
 inline constexpr int kMaxYamlDepth = 64;          // nested maps/lists
 inline constexpr long long kMaxYamlNodes = 250000;  // nodes once aliases are expanded
+inline constexpr long long kMaxYamlExpandedBytes = 64LL << 20;  // scalar text, aliases expanded
 // m, the bound on every coordinate and point component (as_point, as_points).
 inline constexpr double kMaxCoordinate = 1e6;
 
