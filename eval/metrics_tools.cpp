@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <iterator>
 #include <optional>
 
 #include "eval/catalogue.h"
@@ -35,7 +36,7 @@ using HunavRecording = std::vector<HunavSample>;
 // HuNavSim's behaviour numbers (hunav_msgs/Agent.msg BEH_*), socnav's reactions by name.
 constexpr const char* kBehaviours[] = {"regular", "impassive", "surprised",
                                        "scared",  "curious",   "threatening"};
-constexpr int kBehaviourCount = 6;
+constexpr int kBehaviourCount = static_cast<int>(std::size(kBehaviours));
 
 // behaviour 0: every active person; 1..6: only people of that reaction, as
 // hunav_evaluator_node.compute_metrics_behavior filters them, and none (no metrics file) when
@@ -188,11 +189,8 @@ double acceleration(const Hunav& h, int power) {
 
 // sfm.py's forces. Its accumulators are float32 numpy arrays (the pair force itself is float64),
 // so sums and moduli of sums are rounded to float where numpy rounds them (NumPy 1.x rules).
-SfmAgent sfm_agent(const sim::Vec2& p, const sim::Vec2& v, double radius) { return {p, v, radius}; }
-SfmAgent sfm_agent(C c, const HunavSample& s) {
-  return sfm_agent(s.p, s.velocity, c.info.robot_radius);
-}
-SfmAgent sfm_agent(const HunavAgent& a) { return sfm_agent(a.p, a.velocity, a.radius); }
+SfmAgent sfm_agent(C c, const HunavSample& s) { return {s.p, s.velocity, c.info.robot_radius}; }
+SfmAgent sfm_agent(const HunavAgent& a) { return {a.p, a.velocity, a.radius}; }
 const SfmParams& hunav_sfm() {
   static const SfmParams p = [] {
     SfmParams q;
@@ -221,10 +219,6 @@ float obstacle_modulus(C c, const SfmAgent& agent) {
   }
   return f.norm();
 }
-double pair_modulus(const SfmAgent& from, const SfmAgent& on) {
-  return social_force(from, on, hunav_sfm()).norm();
-}
-
 struct HunavForces {
   double on_agents = 0, on_robot = 0, work = 0, obstacle_on_robot = 0;
 };
@@ -241,7 +235,7 @@ const HunavForces& forces(const Hunav& h) {
         sim::Vec2 f = social_force(agent, robot, hunav_sfm());
         on_robot += f.norm();
         sum_on_robot.add(f);
-        on_agents += pair_modulus(robot, agent);
+        on_agents += social_force(robot, agent, hunav_sfm()).norm();
       }
       float obstacle = obstacle_modulus(c, robot);
       out.on_agents += on_agents;
