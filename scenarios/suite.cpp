@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
+#include <map>
 
 #include "scenarios/vary.h"
 #include "sim/core/rng.h"
@@ -12,21 +13,48 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::vector<std::string> expand_scenario_paths(const Value& list, const fs::path& dir) {
+// One scenario file of a suite and the `scenarios:` item it came from (a file or a folder).
+struct ScenarioSource {
+  std::string file;
+  const Value* item = nullptr;
+};
+
+// "the scenarios: item 'x' at FILE:LINE:COL" (a folder item: "'dir/' (folder) at ...").
+std::string describe_item(const ScenarioSource& s) {
+  return "scenarios: item '" + s.item->scalar + "' at " + s.item->where.str();
+}
+
+std::vector<ScenarioSource> expand_scenario_paths(const Value& list, const fs::path& dir) {
   if (!list.is_list()) list.fail("expected a list of scenario files or folders");
-  std::vector<std::string> out;
+  std::vector<ScenarioSource> out;
+  // The same file named twice (twice directly, or directly and through its folder) would run
+  // its episodes twice under one key: refused, naming both items.
+  std::map<std::string, size_t> by_canonical;
   for (const auto& item : list.list) {
     fs::path p = dir / item.as_string();
-    if (fs::is_directory(p)) {
-      std::vector<std::string> files;
-      for (const auto& e : fs::directory_iterator(p))
-        if (e.path().extension() == ".yaml") files.push_back(e.path().string());
+    std::vector<std::string> files;
+    std::error_code ec;
+    if (fs::is_directory(p, ec)) {
+      for (fs::directory_iterator e(p, ec), end; !ec && e != end; e.increment(ec))
+        if (e->path().extension() == ".yaml") files.push_back(e->path().string());
+      if (ec) item.fail("cannot list the folder '" + p.string() + "': " + ec.message());
       std::sort(files.begin(), files.end());  // directory order is not deterministic
-      out.insert(out.end(), files.begin(), files.end());
-    } else if (fs::exists(p)) {
-      out.push_back(p.string());
+    } else if (fs::exists(p, ec)) {
+      files.push_back(p.string());
     } else {
       item.fail("no such scenario file or folder '" + p.string() + "'");
+    }
+    for (const auto& f : files) {
+      std::string canonical = fs::weakly_canonical(f, ec).string();
+      if (ec) canonical = fs::absolute(f).lexically_normal().string();
+      auto [it, fresh] = by_canonical.emplace(canonical, out.size());
+      if (!fresh) {
+        const ScenarioSource& first = out[it->second];
+        std::string how = first.item == &item ? "" : " (also by " + describe_item(first) + ")";
+        item.fail("scenario file '" + f + "' is listed twice" + how +
+                  ": its episodes would run twice under one key; list it once");
+      }
+      out.push_back({f, &item});
     }
   }
   return out;
@@ -39,8 +67,16 @@ std::vector<std::uint64_t> parse_seeds(const Value* v) {
     long long n = v->as_int(1, 1000000);
     for (long long i = 0; i < n; ++i) seeds.push_back(static_cast<std::uint64_t>(i));
   } else {
-    for (const auto& s : v->list)
-      seeds.push_back(static_cast<std::uint64_t>(s.as_int(0, 1LL << 53)));
+    if (!v->is_list()) v->fail("expected a seed count or a list of seeds");
+    std::map<std::uint64_t, const Value*> seen;
+    for (const auto& s : v->list) {
+      auto seed = static_cast<std::uint64_t>(s.as_int(0, 1LL << 53));
+      auto [it, fresh] = seen.emplace(seed, &s);
+      if (!fresh)
+        s.fail("seed " + std::to_string(seed) + " is listed twice (also at " +
+               it->second->where.str() + "): episodes would share a key");
+      seeds.push_back(seed);
+    }
     if (seeds.empty()) v->fail("expected at least one seed");
   }
   return seeds;
@@ -69,12 +105,57 @@ Suite load_suite(const std::string& path) {
   std::vector<std::string> policies;
   const Value& pol = doc.required("policies");
   if (!pol.is_list() || pol.list.empty()) pol.fail("expected a list of policy names");
-  for (const auto& p : pol.list) policies.push_back(p.as_string());
+  std::map<std::string, const Value*> policy_at;
+  for (const auto& p : pol.list) {
+    auto [it, fresh] = policy_at.emplace(p.as_string(), &p);
+    if (!fresh)
+      p.fail("policy '" + p.scalar + "' is listed twice (also at " + it->second->where.str() +
+             "): episodes would share a key");
+    policies.push_back(p.as_string());
+  }
   const Value suite_vary = doc.find("vary") ? *doc.find("vary") : Value{};
+  // Episode keys name the scenario by its `name:`, so two files of one name would store each
+  // other's episodes under one key (and which one wins would depend on -j).
+  std::map<std::string, size_t> file_of_name;
   // Order: file, variation, policy, seed — deterministic, so shards and resumes agree.
-  for (const auto& file : files) {
+  for (size_t f = 0; f < files.size(); ++f) {
+    const std::string& file = files[f].file;
     Scenario s = load_scenario(file);  // validates every scenario before anything runs
-    for (const auto& variation : expand_vary(s.vary, suite_vary)) {
+    auto [named, fresh] = file_of_name.emplace(s.name, f);
+    if (!fresh) {
+      const Value* name = s.resolved.is_map() ? s.resolved.find("name") : nullptr;
+      SourceLocation at = name ? name->where : SourceLocation{file, 0, 0};
+      const ScenarioSource& first = files[named->second];
+      throw InputError(at, "scenario name '" + s.name + "' is also the name of '" + first.file +
+                               "' (both listed by suite " + path + ", " +
+                               describe_item(files[f]) + " and " + describe_item(first) +
+                               "): episode keys use the name; rename one");
+    }
+    std::map<std::string, size_t> variation_of_label;
+    auto variations = expand_vary(s.vary, suite_vary);
+    for (size_t vi = 0; vi < variations.size(); ++vi) {
+      const auto& variation = variations[vi];
+      // Two variations with one label (a value listed twice on an axis) would share keys.
+      auto [seen, new_label] = variation_of_label.emplace(variation.label, vi);
+      if (!new_label) {
+        const Variation& other = variations[seen->second];
+        SourceLocation here = variation.overrides.where, there = other.overrides.where;
+        for (size_t k = 0; k < variation.overrides.map.size() && k < other.overrides.map.size();
+             ++k) {
+          const SourceLocation& a = variation.overrides.map[k].second.where;
+          const SourceLocation& b = other.overrides.map[k].second.where;
+          if (a.str() != b.str()) {
+            here = a;
+            there = b;
+            break;
+          }
+        }
+        if (here.file.empty()) here = SourceLocation{file, 0, 0};
+        throw InputError(here, "variation '" + variation.label + "' of " + file +
+                                   " comes twice (also from the value at " + there.str() +
+                                   "): a value is listed twice on a vary axis; episodes would "
+                                   "share a key");
+      }
       // Validate every variation once (bad key paths, out-of-range values) before running.
       if (!variation.overrides.map.empty())
         scenario_from_value(apply_overrides(s.resolved, variation.overrides));
@@ -92,7 +173,25 @@ Suite load_suite(const std::string& path) {
       }
     }
   }
+  // Whatever the cause, no two episodes may share a key (the store keeps one row per key).
+  std::string collision = first_duplicate_key(suite);
+  if (!collision.empty()) throw InputError({path, 0, 0}, collision);
   return suite;
+}
+
+std::string first_duplicate_key(const Suite& suite) {
+  std::map<std::string, size_t> at;
+  for (size_t i = 0; i < suite.episodes.size(); ++i) {
+    const EpisodeSpec& e = suite.episodes[i];
+    auto [it, fresh] = at.emplace(e.key(), i);
+    if (!fresh) {
+      const EpisodeSpec& o = suite.episodes[it->second];
+      return "episodes " + std::to_string(it->second) + " (" + o.scenario_file + ") and " +
+             std::to_string(i) + " (" + e.scenario_file + ") have the same key '" + e.key() +
+             "': one would overwrite the other";
+    }
+  }
+  return "";
 }
 
 Scenario materialise(const EpisodeSpec& episode) {

@@ -11,6 +11,9 @@
 
 namespace socnav::scenarios {
 
+// s; the cap on a scenario's time_limit (scenarios/loader.cpp), and so on every --max-time.
+inline constexpr double kMaxEpisodeTime = 36000;
+
 struct EpisodeSpec {
   std::string scenario_file;   // path as resolved from the suite file
   std::string scenario_name;
@@ -18,7 +21,10 @@ struct EpisodeSpec {
   Value overrides;             // map key path -> value, applied by path (scenarios/vary.h)
   std::uint64_t seed = 0;
   std::string policy;
-  std::string key() const;     // unique id: scenario|variation|seed|policy
+  // scenario|variation|seed|policy: unique within a suite, because load_suite refuses what
+  // would repeat one (a file listed twice, two files of one name, a repeated seed, policy or
+  // vary value) and variation labels quote values that could read as another label.
+  std::string key() const;
 };
 
 struct Suite {
@@ -35,8 +41,12 @@ struct Suite {
 //   seeds: 10            # a count (0..N-1) or a list [3, 7, 11]
 //   policies: [goal-straight, stop]
 //   vary: {robot.max_speed: [0.5, 1.0]}   # optional; crossed with each scenario's own vary:
-// Episodes are ordered scenario file, variation, policy, seed.
+// Episodes are ordered scenario file, variation, policy, seed. Throws InputError (FILE:LINE:COL
+// of the later of the two sources) when two episodes would share a key.
 Suite load_suite(const std::string& path);
+
+// "" when every episode's key is unique; else one line naming the first two that collide.
+std::string first_duplicate_key(const Suite& suite);
 
 // The scenario of one episode: the file loaded with the episode's overrides applied.
 Scenario materialise(const EpisodeSpec& episode);

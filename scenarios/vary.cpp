@@ -1,5 +1,6 @@
 #include "scenarios/vary.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -129,13 +130,29 @@ Value draw(const Value& dist, sim::Rng& rng) {
   return choice.list[rng.below(choice.list.size())];
 }
 
+// A scalar as label text: quoted (JSON-style) when it is empty or holds a character that also
+// structures labels or list/map text, so two different values never give one label.
+std::string label_scalar(const std::string& text) {
+  if (!text.empty() && text.find_first_of(",=[]{}:\"|\\\n") == std::string::npos) return text;
+  std::string out = "\"";
+  for (char c : text) {
+    if (c == '"' || c == '\\') out += '\\';
+    if (c == '\n') {
+      out += "\\n";
+      continue;
+    }
+    out += c;
+  }
+  return out + "\"";
+}
+
 // Compact one-line text of a value for labels.
 std::string label_text(const Value& v) {
   switch (v.kind) {
     case Value::Kind::kNull:
       return "null";
     case Value::Kind::kScalar:
-      return v.scalar;
+      return label_scalar(v.scalar);
     case Value::Kind::kList: {
       std::string s = "[";
       for (size_t i = 0; i < v.list.size(); ++i) s += (i ? "," : "") + label_text(v.list[i]);
@@ -182,6 +199,12 @@ std::vector<Step> parse_path(const std::string& path, const Value& where) {
       std::string digits = path.substr(i + 1, close - i - 1);
       if (digits.empty() || digits.find_first_not_of("0123456789") != std::string::npos)
         bad("list index must be a whole number");
+      // No list in a scenario comes near this; longer digit strings would overflow.
+      constexpr long long kMaxIndex = 1000000;
+      const size_t nonzero = std::min(digits.find_first_not_of('0'), digits.size());
+      if (digits.size() - nonzero > 7 || std::stoll(digits) > kMaxIndex)
+        bad("list index " + digits + " is out of range (at most " + std::to_string(kMaxIndex) +
+            ")");
       steps.push_back({"", std::stoll(digits)});
       i = close + 1;
     }

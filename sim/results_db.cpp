@@ -1,8 +1,12 @@
 #include "sim/results_db.h"
 
+#include <signal.h>
 #include <sqlite3.h>
+#include <unistd.h>
 
+#include <cerrno>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <set>
 #include <stdexcept>
@@ -159,27 +163,121 @@ void ResultsDb::exec(const std::string& sql) {
   }
 }
 
+namespace {
+
+// The database file and the journal files SQLite may keep beside it.
+void remove_db_files(const std::string& path) {
+  std::error_code ec;
+  for (const char* suffix : {"", "-wal", "-shm", "-journal"}) fs::remove(path + suffix, ec);
+}
+
+constexpr const char* kCreatingSuffix = ".creating-";
+
+// Temporaries of creations that were killed (their process is gone): `path`.creating-PID[...].
+void remove_stale_temporaries(const std::string& path) {
+  const fs::path target(path);
+  const std::string prefix = target.filename().string() + kCreatingSuffix;
+  fs::path dir = target.parent_path();
+  if (dir.empty()) dir = ".";
+  std::error_code ec;
+  for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
+    const std::string name = it->path().filename().string();
+    if (name.compare(0, prefix.size(), prefix) != 0) continue;
+    const long pid = std::strtol(name.c_str() + prefix.size(), nullptr, 10);
+    if (pid > 0 && kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH) {
+      std::error_code ignored;
+      fs::remove(it->path(), ignored);
+    }
+  }
+}
+
+}  // namespace
+
+bool ResultsDb::half_made(const std::string& path) {
+  std::error_code ec;
+  if (!fs::is_regular_file(path, ec)) return false;
+  // Through SQLite, not by size: a 0-byte file with a -wal beside it can hold committed pages.
+  sqlite3* db = nullptr;
+  if (sqlite3_open_v2(path.c_str(), &db, SQLITE_OPEN_READWRITE, nullptr) != SQLITE_OK) {
+    sqlite3_close(db);
+    return false;
+  }
+  std::unique_ptr<sqlite3, int (*)(sqlite3*)> guard(db, sqlite3_close);
+  sqlite3_busy_timeout(db, 2000);
+  auto count = [&](const char* sql) -> long long {  // -1: the query failed
+    sqlite3_stmt* st = nullptr;
+    long long n = -1;
+    if (sqlite3_prepare_v2(db, sql, -1, &st, nullptr) == SQLITE_OK && sqlite3_step(st) == SQLITE_ROW)
+      n = sqlite3_column_int64(st, 0);
+    sqlite3_finalize(st);
+    return n;
+  };
+  const long long tables = count("SELECT COUNT(*) FROM sqlite_master");
+  if (tables < 0) return false;  // not a database: refused by the caller, never replaced
+  if (tables == 0) return true;
+  if (count("SELECT COUNT(*) FROM sqlite_master WHERE type = 'table' AND name = 'meta'") != 1)
+    return false;
+  if (count("SELECT COUNT(*) FROM meta") != 0) return false;
+  const long long episodes_table =
+      count("SELECT COUNT(*) FROM sqlite_master WHERE type = 'table' AND name = 'episodes'");
+  return episodes_table == 0 || count("SELECT COUNT(*) FROM episodes") == 0;
+}
+
 ResultsDb ResultsDb::create(const std::string& path,
                             const std::map<std::string, std::string>& meta) {
-  if (fs::exists(path))
+  std::error_code ec;
+  if (fs::exists(fs::symlink_status(path, ec))) {
+    if (!half_made(path))
+      bad_file(path, "already exists (sweep: --resume continues it, or choose another --out)");
+    remove_db_files(path);  // left by a killed creation: nothing in it to keep
+  }
+  remove_stale_temporaries(path);
+  std::map<std::string, std::string> full_meta = meta;
+  full_meta["schema_version"] = std::to_string(kResultsSchemaVersion);
+  // The whole file under a temporary name (rollback journal: one file once committed), then
+  // renamed into place: `path` is either absent or complete.
+  const std::string tmp = path + kCreatingSuffix + std::to_string(getpid());
+  remove_db_files(tmp);
+  try {
+    ResultsDb t;
+    t.path_ = path;
+    sqlite3* db = nullptr;
+    int rc = sqlite3_open_v2(tmp.c_str(), &db, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE, nullptr);
+    if (rc != SQLITE_OK) {
+      std::string msg = db ? sqlite3_errmsg(db) : sqlite3_errstr(rc);
+      sqlite3_close(db);
+      bad_file(path, "cannot create results database: " + msg);
+    }
+    t.db_ = db;
+    t.exec(std::string("BEGIN;") + kSchema);
+    Statement ins(t.db_, "INSERT INTO meta(key, value) VALUES(?, ?)", path);
+    for (const auto& [k, v] : full_meta) {
+      sqlite3_reset(ins.get());
+      bind_text(ins.get(), 1, k);
+      bind_text(ins.get(), 2, v);
+      check(sqlite3_step(ins.get()), t.db_, "meta");
+    }
+    t.exec("COMMIT;");
+  } catch (...) {
+    remove_db_files(tmp);
+    throw;
+  }
+  if (fs::exists(fs::symlink_status(path, ec))) {  // another process got there first
+    remove_db_files(tmp);
     bad_file(path, "already exists (sweep: --resume continues it, or choose another --out)");
+  }
+  fs::rename(tmp, path, ec);
+  if (ec) {
+    remove_db_files(tmp);
+    bad_file(path, "cannot create results database: " + ec.message());
+  }
   ResultsDb r;
   r.path_ = path;
-  r.db_ = open_db(path, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE);
+  r.db_ = open_db(path, SQLITE_OPEN_READWRITE);
   // WAL: readers never block the writer; synchronous=NORMAL keeps every committed transaction
   // across a killed process (only a power loss can drop the last ones).
   r.exec("PRAGMA journal_mode=WAL; PRAGMA synchronous=NORMAL;");
-  r.exec(std::string("BEGIN;") + kSchema);
-  r.meta_ = meta;
-  r.meta_["schema_version"] = std::to_string(kResultsSchemaVersion);
-  Statement ins(r.db_, "INSERT INTO meta(key, value) VALUES(?, ?)", path);
-  for (const auto& [k, v] : r.meta_) {
-    sqlite3_reset(ins.get());
-    bind_text(ins.get(), 1, k);
-    bind_text(ins.get(), 2, v);
-    check(sqlite3_step(ins.get()), r.db_, "meta");
-  }
-  r.exec("COMMIT;");
+  r.meta_ = full_meta;
   r.prepare_statements();
   return r;
 }
@@ -344,14 +442,17 @@ long merge_results(const std::string& out, const std::vector<std::string>& input
   std::vector<eval::ResultSet> sets;
   for (const auto& in : inputs) sets.push_back(read_results(in, true));
   const auto& first = sets.front();
+  // The settings --resume insists on: shards run with another --max-time, planner, model or
+  // profile would otherwise be stored under the first shard's setting.
   for (const auto& s : sets) {
-    for (const char* k : {"suite", "metrics_profile"}) {
+    for (const char* k : kResultSettings) {
       auto a = first.meta.find(k), b = s.meta.find(k);
       std::string va = a == first.meta.end() ? "" : a->second;
       std::string vb = b == s.meta.end() ? "" : b->second;
       if (va != vb)
-        bad_file(s.source, std::string("cannot merge: ") + k + " is '" + vb + "' here but '" +
-                               va + "' in " + first.source);
+        bad_file(s.source, std::string("cannot merge: setting ") + k + " is '" + vb +
+                               "' here but '" + va + "' in " + first.source +
+                               " (run every shard with the same settings)");
     }
   }
   std::map<std::string, eval::EpisodeRecord> merged;

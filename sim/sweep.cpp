@@ -1,9 +1,13 @@
 #include "sim/sweep.h"
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <exception>
 #include <filesystem>
 #include <map>
@@ -168,6 +172,12 @@ void validate(const SweepOptions& o) {
                                 std::to_string(o.shard_index) + "/" +
                                 std::to_string(o.shard_count) + ")");
   if (!(o.trajectory_dt > 0)) throw std::invalid_argument("trajectory dt must be > 0");
+  // The cap a scenario's time_limit has (scenarios/loader.cpp): a larger or non-finite limit on
+  // a scenario that never ends early would run, and grow its log, for days.
+  if (!(o.max_time >= 0 && o.max_time <= scenarios::kMaxEpisodeTime))
+    throw std::invalid_argument("--max-time must be between 0 (the scenario's) and " +
+                                std::to_string(static_cast<int>(scenarios::kMaxEpisodeTime)) + " s, got " +
+                                std::to_string(o.max_time));
   if (o.retry_failed && !o.resume) throw std::invalid_argument("--retry-failed needs --resume");
   eval::metric_profile(o.metrics_profile);  // throws listing the known profiles
 }
@@ -262,6 +272,17 @@ std::string map_json(const scenarios::Scenario& s) {
   return out;
 }
 
+void prepare_output_folder(const std::string& dir) {
+  std::error_code ec;
+  if (fs::exists(dir, ec) && !fs::is_directory(dir, ec))
+    throw InputError({dir, 0, 0}, "--out: exists and is not a folder");
+  fs::create_directories(dir, ec);
+  if (ec) throw InputError({dir, 0, 0}, "--out: cannot create the folder: " + ec.message());
+  if (access(dir.c_str(), W_OK | X_OK) != 0)
+    throw InputError({dir, 0, 0}, std::string("--out: folder is not writable: ") +
+                                      std::strerror(errno));
+}
+
 std::string write_results_csv(const std::string& db_path, const std::string& csv_path) {
   write_file_atomic(csv_path, eval::results_csv(read_results(db_path)));
   return csv_path;
@@ -270,9 +291,13 @@ std::string write_results_csv(const std::string& db_path, const std::string& csv
 SweepSummary run_sweep(const scenarios::Suite& suite, const SweepOptions& o) {
   validate(o);
   auto start = Clock::now();
+  // Two episodes with one key would store one row for two runs (and which one wins would
+  // depend on -j): load_suite refuses such suites; suites built in code are checked here.
+  const std::string collision = scenarios::first_duplicate_key(suite);
+  if (!collision.empty()) throw InputError({suite.source_file, 0, 0}, collision);
   SweepSummary summary;
   summary.suite_episodes = static_cast<long>(suite.episodes.size());
-  fs::create_directories(o.out_dir);
+  prepare_output_folder(o.out_dir);
   summary.db_path = (fs::path(o.out_dir) / kResultsFile).string();
   summary.csv_path = (fs::path(o.out_dir) / kResultsCsv).string();
 
@@ -302,13 +327,15 @@ SweepSummary run_sweep(const scenarios::Suite& suite, const SweepOptions& o) {
 
   // The database: new, or resumed (same settings; stored episodes unchanged).
   const std::map<std::string, std::string> meta = sweep_meta(suite, o);
-  ResultsDb db = o.resume && fs::exists(summary.db_path)
-                     ? ResultsDb::open_for_append(summary.db_path)
-                     : ResultsDb::create(summary.db_path, meta);
+  // A file a killed creation left half-made holds nothing: both a fresh run and --resume
+  // create the database again (ResultsDb::create replaces it).
+  const bool stored_before =
+      fs::exists(summary.db_path) && !ResultsDb::half_made(summary.db_path);
+  ResultsDb db = o.resume && stored_before ? ResultsDb::open_for_append(summary.db_path)
+                                           : ResultsDb::create(summary.db_path, meta);
   // What decides every episode's result must match, or the resumed table mixes two setups.
   const auto& stored_meta = db.meta();
-  for (const char* k : {"metrics_profile", "suite", "max_time", "planner", "model", "endpoint",
-                        "api_model"}) {
+  for (const char* k : kResultSettings) {
     const std::string& want = meta.at(k);
     const std::string have = stored_meta.count(k) ? stored_meta.at(k) : "";
     if (have != want)

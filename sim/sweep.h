@@ -22,7 +22,8 @@ struct SweepOptions {
   int shard_index = 0;           // this process runs episodes with index % shard_count ==
   int shard_count = 1;           //   shard_index (0-based)
   std::string metrics_profile = "socnav";
-  double max_time = 0;           // s; > 0 overrides every scenario's time limit
+  double max_time = 0;           // s; > 0 overrides every scenario's time limit (at most
+                                 //   scenarios::kMaxEpisodeTime)
   std::string planner = agents::kDefaultPlanner;
   std::string model_dir;         // model-backed policies; empty: the embedded default
   std::string endpoint;          // openai-compatible policy: chat-completions URL
@@ -55,6 +56,11 @@ struct SweepSummary {
 // Throws InputError for bad options, a changed configuration on resume, or a database that is
 // not ours; std::runtime_error when the disk fails.
 SweepSummary run_sweep(const scenarios::Suite& suite, const SweepOptions& options);
+
+// Makes the output folder `dir` (--out of sweep, merge and run) if missing. Throws InputError
+// naming it when it is an existing file, cannot be made, or is not writable, so that the
+// command fails before any work rather than after.
+void prepare_output_folder(const std::string& dir);
 
 // Rewrites DIR/results.csv from the database (also used by merge).
 std::string write_results_csv(const std::string& db_path, const std::string& csv_path);

@@ -8,6 +8,7 @@
 #include "model/http_codec.h"
 #include "model/tokenizer.h"
 #include "sim/cli/command.h"
+#include "sim/cli/option_ranges.h"
 
 namespace socnav::cli {
 namespace {
@@ -74,11 +75,18 @@ CommandRegistrar reg("ask", [](CLI::App& app) -> std::function<int()> {
   cmd->add_option("--model", args->model_dir, "Checkpoint folder (default: the embedded model)");
   cmd->add_option("--image", args->image, "Image file (PNG, JPEG, ...)")->required();
   cmd->add_option("questions", args->questions, "Question(s), asked in order")->required();
-  cmd->add_option("--max-tokens", args->max_tokens, "New tokens per answer")->capture_default_str();
-  cmd->add_option("--temperature", args->temperature, "0: greedy")->capture_default_str();
-  cmd->add_option("--top-p", args->top_p, "Nucleus sampling when temperature > 0");
-  cmd->add_option("--seed", args->seed, "Sampling seed");
-  cmd->add_option("--threads", args->threads, "Torch threads")->capture_default_str();
+  cmd->add_option("--max-tokens", args->max_tokens, "New tokens per answer")
+      ->transform(IntRange(1, 4096))
+      ->capture_default_str();
+  cmd->add_option("--temperature", args->temperature, "0: greedy")
+      ->check(RealRange(0, 100))
+      ->capture_default_str();
+  cmd->add_option("--top-p", args->top_p, "Nucleus sampling when temperature > 0")
+      ->check(RealRange(0, 1));
+  cmd->add_option("--seed", args->seed, "Sampling seed")->transform(SeedRange());
+  cmd->add_option("--threads", args->threads, "Torch threads")
+      ->transform(IntRange(1, 256))
+      ->capture_default_str();
   cmd->add_flag("--task-prompt", args->task_prompt, "Prepend E-SocialNav's task prompt");
   cmd->add_flag("--json", args->json, "Print answers, token counts and timings as JSON");
   return [args] { return run(*args); };

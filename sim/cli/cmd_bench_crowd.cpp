@@ -9,6 +9,7 @@
 
 #include "agents/crowd/bench_scenes.h"
 #include "sim/cli/bench.h"
+#include "sim/cli/option_ranges.h"
 
 namespace socnav::cli {
 namespace {
@@ -65,9 +66,9 @@ BenchRegistrar reg("crowd", [](CLI::App& app) -> std::function<int()> {
   cmd->add_option("--model", args->model, "Crowd model")
       ->check(CLI::IsMember({"orca", "sfm", "simple"}))
       ->capture_default_str();
-  cmd->add_option("--people", args->people, "Number of people")->check(CLI::Range(1, 100000))->capture_default_str();
-  cmd->add_option("--steps", args->steps, "Timed steps per run")->check(CLI::Range(1, 1000000))->capture_default_str();
-  cmd->add_option("--repeats", args->repeats, "Runs; the median is reported")->check(CLI::Range(1, 1000))->capture_default_str();
+  cmd->add_option("--people", args->people, "Number of people")->transform(IntRange(1, 100000))->capture_default_str();
+  cmd->add_option("--steps", args->steps, "Timed steps per run")->transform(IntRange(1, 1000000))->capture_default_str();
+  cmd->add_option("--repeats", args->repeats, "Runs; the median is reported")->transform(IntRange(1, 1000))->capture_default_str();
   return [args] { return run(*args); };
 });
 

@@ -8,6 +8,7 @@
 #include "model/model_bench.h"
 #include "model/train/png_image.h"
 #include "sim/cli/bench.h"
+#include "sim/cli/option_ranges.h"
 
 namespace socnav::cli {
 namespace {
@@ -27,24 +28,24 @@ BenchRegistrar reg("model", [](CLI::App& app) -> std::function<int()> {
                   "Random weights instead: phi2-random, esocialnav-tiny-random")
       ->excludes(model);
   cmd->add_option("--layers", args->options.layers, "phi2-random: decoder layers (default 32)")
-      ->check(CLI::Range(1, 32));
+      ->transform(IntRange(1, 32));
   cmd->add_option("--runs", args->options.runs, "Measured runs after one warm-up")
       ->capture_default_str()
-      ->check(CLI::Range(1, 1000));
+      ->transform(IntRange(1, 1000));
   cmd->add_option("--threads", args->options.threads, "Torch threads")
       ->capture_default_str()
-      ->check(CLI::Range(1, 64));
+      ->transform(IntRange(1, 64));
   cmd->add_option("--max-new-tokens", args->options.max_new_tokens, "Checkpoint: answer length cap")
       ->capture_default_str()
-      ->check(CLI::Range(1, 4096));
+      ->transform(IntRange(1, 4096));
   cmd->add_option("--prompt-tokens", args->options.random_prompt_tokens,
                   "phi2-random: prompt length")
       ->capture_default_str()
-      ->check(CLI::Range(1, 2048));
+      ->transform(IntRange(1, 2048));
   cmd->add_option("--new-tokens", args->options.random_new_tokens,
                   "random configs: tokens per answer")
       ->capture_default_str()
-      ->check(CLI::Range(2, 2048));
+      ->transform(IntRange(2, 2048));
   cmd->add_option("--question", args->options.question, "Checkpoint: the question asked")
       ->capture_default_str();
   cmd->add_flag("--dialog", args->options.dialog, "Checkpoint: the five-question dialog");

@@ -16,6 +16,7 @@
 #include "agents/planning/bench_scene.h"
 #include "agents/planning/ompl_planner.h"
 #include "sim/cli/bench.h"
+#include "sim/cli/option_ranges.h"
 
 namespace socnav::cli {
 namespace {
@@ -167,10 +168,10 @@ int run(const PlanArgs& a) {
 BenchRegistrar reg("plan", [](CLI::App& app) -> std::function<int()> {
   auto args = std::make_shared<PlanArgs>();
   auto* cmd = app.add_subcommand("plan", "Planning time per decision with N people (JSON)");
-  cmd->add_option("--people", args->people, "People in the scene")->capture_default_str()->check(CLI::Range(0, 500));
-  cmd->add_option("--trials", args->trials, "Planning problems")->capture_default_str()->check(CLI::Range(1, 100000));
+  cmd->add_option("--people", args->people, "People in the scene")->capture_default_str()->transform(IntRange(0, 500));
+  cmd->add_option("--trials", args->trials, "Planning problems")->capture_default_str()->transform(IntRange(1, 100000));
   cmd->add_option("--budget-ms", args->budget_ms, "Hard wall-clock budget per plan (ms)")
-      ->capture_default_str()->check(CLI::Range(0.1, 60000.0));
+      ->capture_default_str()->check(RealRange(0.1, 60000.0));
   cmd->add_flag("--compare", args->compare,
                 "Also compare RRT*, BIT* and PRM* at equal anytime budgets (5, 10, 20 ms)");
   return [args] { return run(*args); };

@@ -14,6 +14,7 @@
 #include "render/image_io.h"
 #include "scenarios/scenario.h"
 #include "sim/cli/bench.h"
+#include "sim/cli/option_ranges.h"
 #include "sim/core/rng.h"
 
 namespace socnav::cli {
@@ -175,11 +176,21 @@ int run(const BenchArgs& a) {
 BenchRegistrar reg("render", [](CLI::App& bench) -> std::function<int()> {
   auto args = std::make_shared<BenchArgs>();
   auto* cmd = bench.add_subcommand("render", "Egocentric frames per second (OSMesa)");
-  cmd->add_option("--people", args->people, "People in the scene")->capture_default_str();
-  cmd->add_option("--frames", args->frames, "Frames per timed run")->capture_default_str();
-  cmd->add_option("--runs", args->runs, "Timed runs (the median is reported)")->capture_default_str();
-  cmd->add_option("--width", args->width, "Image width, px")->capture_default_str();
-  cmd->add_option("--height", args->height, "Image height, px")->capture_default_str();
+  cmd->add_option("--people", args->people, "People in the scene")
+      ->transform(IntRange(0, 10000))
+      ->capture_default_str();
+  cmd->add_option("--frames", args->frames, "Frames per timed run")
+      ->transform(IntRange(1, 1000000))
+      ->capture_default_str();
+  cmd->add_option("--runs", args->runs, "Timed runs (the median is reported)")
+      ->transform(IntRange(1, 1000))
+      ->capture_default_str();
+  cmd->add_option("--width", args->width, "Image width, px")
+      ->transform(IntRange(8, 4096))
+      ->capture_default_str();
+  cmd->add_option("--height", args->height, "Image height, px")
+      ->transform(IntRange(8, 4096))
+      ->capture_default_str();
   cmd->add_flag("--depth", args->depth, "Also read back the depth image");
   cmd->add_flag("--ids", args->ids, "Also draw and read back the instance id image");
   cmd->add_flag("--noise", args->noise, "Camera noise and exposure jitter on");

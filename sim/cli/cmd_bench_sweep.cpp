@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "sim/cli/bench.h"
+#include "sim/cli/option_ranges.h"
 #include "sim/sweep.h"
 
 namespace socnav::cli {
@@ -79,11 +80,17 @@ BenchRegistrar reg("sweep", [](CLI::App& app) -> std::function<int()> {
   auto a = std::make_shared<BenchSweepArgs>();
   auto* cmd = app.add_subcommand("sweep", "Per-episode sweep overhead (setup + storage)");
   cmd->add_option("--scenario", a->scenario, "Scenario of the episodes")->capture_default_str();
-  cmd->add_option("--seeds", a->seeds, "Episodes per run")->capture_default_str();
-  cmd->add_option("--repeats", a->repeats, "Runs (figures are medians over runs)")
+  cmd->add_option("--seeds", a->seeds, "Episodes per run")
+      ->transform(IntRange(1, 1000000))
       ->capture_default_str();
-  cmd->add_option("-j,--jobs", a->jobs, "Worker threads")->capture_default_str();
+  cmd->add_option("--repeats", a->repeats, "Runs (figures are medians over runs)")
+      ->transform(IntRange(1, 1000))
+      ->capture_default_str();
+  cmd->add_option("-j,--jobs", a->jobs, "Worker threads")
+      ->transform(IntRange(1, 256))
+      ->capture_default_str();
   cmd->add_option("--max-time", a->max_time, "Simulated seconds per episode")
+      ->check(RealRange(0, scenarios::kMaxEpisodeTime))
       ->capture_default_str();
   cmd->add_option("--dir", a->dir, "Scratch folder (default: a temp folder, removed after)");
   return [a] { return run(*a); };

@@ -8,6 +8,7 @@
 #include "scenarios/suite.h"
 #include "scenarios/value.h"
 #include "sim/cli/command.h"
+#include "sim/cli/option_ranges.h"
 #include "render/ego_renderer.h"
 #include "sim/cli/frame_renderer.h"
 #include "sim/dataset/exporter.h"
@@ -89,21 +90,33 @@ CommandRegistrar reg("dataset", [](CLI::App& app) -> std::function<int()> {
   auto* cmd = app.add_subcommand("dataset", "Export an E-SocialNav dialog dataset (SFT, DPO, eval) from a suite");
   cmd->add_option("suite", args->suite, "Suite YAML (or a single scenario YAML)")->required();
   cmd->add_option("--out", o.out_dir, "Output folder")->required();
-  cmd->add_option("--samples", o.samples, "Frames to export (train + test)")->capture_default_str();
-  cmd->add_option("--split", o.split, "Share of frames in the train split")->capture_default_str();
-  cmd->add_option("--seed", o.seed, "Dataset seed (episode seeds and wording)")->capture_default_str();
-  cmd->add_option("--stride", o.stride, "Take every N-th decision of an episode")->capture_default_str();
+  cmd->add_option("--samples", o.samples, "Frames to export (train + test)")
+      ->transform(IntRange(1, 100000000))
+      ->capture_default_str();
+  cmd->add_option("--split", o.split, "Share of frames in the train split")
+      ->check(RealRange(0, 1))
+      ->capture_default_str();
+  cmd->add_option("--seed", o.seed, "Dataset seed (episode seeds and wording)")
+      ->transform(SeedRange())
+      ->capture_default_str();
+  cmd->add_option("--stride", o.stride, "Take every N-th decision of an episode")
+      ->transform(IntRange(1, 1000000))
+      ->capture_default_str();
   cmd->add_option("--skip", o.skip_decisions, "Decisions skipped at the start of each episode")
+      ->transform(IntRange(0, 1000000))
       ->capture_default_str();
   cmd->add_option("--max-per-episode", o.max_per_episode, "Frames per episode at most")
+      ->transform(IntRange(1, 1000000))
       ->capture_default_str();
   cmd->add_option("--max-action-share", o.max_action_share,
                   "No action gets more than this share of the frames (1 = no cap)")
+      ->check(RealRange(1e-9, 1))
       ->capture_default_str();
   cmd->add_option("--teacher", o.teacher, "Policy that labels the action (default: oracle if built, else goal-straight)");
   cmd->add_option("--dpo", args->dpo, "DPO pairs for the 'action' question or 'all' questions")
       ->capture_default_str();
   cmd->add_option("--max-described", o.annotator.max_described, "People described individually")
+      ->transform(IntRange(0, 1000))
       ->capture_default_str();
   cmd->add_flag("--fixed-wording", args->fixed_wording, "Always the first phrasing (no variation)");
   cmd->add_option("--driver", o.driver,

@@ -27,6 +27,7 @@
 #include "model/train/examples.h"
 #include "model/train/png_image.h"
 #include "sim/cli/command.h"
+#include "sim/cli/option_ranges.h"
 #include "sim/core/input_error.h"
 #include "sim/episode_output.h"
 
@@ -358,16 +359,24 @@ CommandRegistrar reg("eval-model", [](CLI::App& app) -> std::function<int()> {
                   "set it when --data is a separate held-out export)");
   cmd->add_option("--out", a->out, "Output folder")->capture_default_str();
   cmd->add_option("--bert", a->bert, "BERTScore encoder folder (BERT / RoBERTa, safetensors)");
-  cmd->add_option("--bert-layer", a->bert_layer, "Encoder layer for BERTScore (negative: from the end)")->capture_default_str();
+  cmd->add_option("--bert-layer", a->bert_layer, "Encoder layer for BERTScore (negative: from the end)")
+      ->transform(IntRange(-1000, 1000))
+      ->capture_default_str();
   cmd->add_flag("--idf", a->idf, "BERTScore with idf weights from the references");
   cmd->add_option("--bert-baseline", a->bert_baseline, "Baseline file (LAYER,P,R,F rows) for rescaling");
   cmd->add_option("--sbert", a->sbert, "Sentence encoder folder (e.g. MiniLM) for SBERT cosine");
   cmd->add_option("--glove", a->glove, "GloVe text vectors for Sentence Mover's Similarity");
-  cmd->add_option("--glove-max-words", a->glove_max_words, "Read only the first N vectors");
-  cmd->add_option("--limit", a->limit, "Evaluate only the first N test samples");
+  cmd->add_option("--glove-max-words", a->glove_max_words, "Read only the first N vectors")
+      ->transform(IntRange(0, 1000000000));
+  cmd->add_option("--limit", a->limit, "Evaluate only the first N test samples")
+      ->transform(IntRange(0, 1000000000));
   cmd->add_option("--questions", a->questions, "all or action")->capture_default_str();
-  cmd->add_option("--max-new-tokens", a->max_new_tokens, "Generation budget per answer")->capture_default_str();
-  cmd->add_option("--threads", a->threads, "Torch threads")->capture_default_str();
+  cmd->add_option("--max-new-tokens", a->max_new_tokens, "Generation budget per answer")
+      ->transform(IntRange(1, 4096))
+      ->capture_default_str();
+  cmd->add_option("--threads", a->threads, "Torch threads")
+      ->transform(IntRange(1, 256))
+      ->capture_default_str();
   cmd->add_flag("--task-prompt", a->task_prompt, "Prepend the paper's task system prompt");
   return [a] { return run(*a); };
 });

@@ -16,7 +16,7 @@ struct MergeArgs {
 };
 
 int run(const MergeArgs& a) {
-  std::filesystem::create_directories(a.out);
+  sim::prepare_output_folder(a.out);  // a file or an unwritable place: exit 2 before reading
   std::string db = (std::filesystem::path(a.out) / sim::kResultsFile).string();
   std::vector<std::string> inputs;
   for (const auto& in : a.inputs) inputs.push_back(sim::results_path(in));

@@ -8,7 +8,9 @@
 #include "render/image_io.h"
 #include "render/topdown.h"
 #include "scenarios/scenario.h"
+#include "scenarios/suite.h"
 #include "sim/cli/command.h"
+#include "sim/cli/option_ranges.h"
 #include "sim/cli/frame_renderer.h"
 #include "sim/episode.h"
 
@@ -79,12 +81,14 @@ CommandRegistrar reg("render", [](CLI::App& app) -> std::function<int()> {
   auto args = std::make_shared<RenderArgs>();
   auto* cmd = app.add_subcommand("render", "Render the robot's camera frame at time t of an episode");
   cmd->add_option("scenario", args->scenario, "Scenario YAML file")->required();
-  cmd->add_option("--t", args->t, "Episode time to render, s (>= 0)")->required();
+  cmd->add_option("--t", args->t, "Episode time to render, s (>= 0)")
+      ->check(RealRange(0, scenarios::kMaxEpisodeTime))
+      ->required();
   cmd->add_option("--out", args->out, "Egocentric frame, PNG")->required();
   cmd->add_option("--depth", args->depth, "Depth image, 16-bit PNG in mm (0 = nothing)");
   cmd->add_option("--ids", args->ids, "Instance ids, 16-bit PNG (0 background, 1+id people, ...)");
   cmd->add_option("--topdown", args->topdown, "Top-down view, PNG");
-  cmd->add_option("--seed", args->seed, "Episode seed");
+  cmd->add_option("--seed", args->seed, "Episode seed")->transform(SeedRange());
   cmd->add_option("--policy", args->policy, "Policy name (default: the scenario's policy)");
   cmd->add_option("--planner", args->planner, "Planner name")->capture_default_str();
   cmd->add_option("--model", args->model_dir, "Model folder for model-backed policies");

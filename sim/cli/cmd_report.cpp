@@ -3,6 +3,7 @@
 
 #include "eval/report.h"
 #include "sim/cli/command.h"
+#include "sim/cli/option_ranges.h"
 #include "sim/episode_output.h"
 #include "sim/results_db.h"
 
@@ -35,6 +36,7 @@ CommandRegistrar reg("report", [](CLI::App& app) -> std::function<int()> {
   cmd->add_option("-o,--out", a->out, "HTML file")->capture_default_str();
   cmd->add_option("--episodes", a->episodes, "Episode keys to plot one by one")->delimiter(',');
   cmd->add_option("--max-plots", a->max_plots, "At most this many per-scenario trajectory plots")
+      ->transform(IntRange(0, 100000))
       ->capture_default_str();
   return [a] { return run(*a); };
 });

@@ -8,8 +8,10 @@
 #include "scenarios/scenario.h"
 #include "sim/cli/command.h"
 #include "sim/cli/frame_renderer.h"
+#include "sim/cli/option_ranges.h"
 #include "sim/episode.h"
 #include "sim/episode_output.h"
+#include "sim/sweep.h"
 
 namespace socnav::cli {
 namespace {
@@ -32,9 +34,8 @@ struct RunArgs {
 
 int run(const RunArgs& a) {
   eval::metric_profile(a.metrics_profile);  // unknown names fail before the episode runs
-  if (std::filesystem::exists(a.out) && !std::filesystem::is_directory(a.out))
-    throw UsageError("--out " + a.out + ": exists and is not a folder");
   scenarios::Scenario scenario = scenarios::load_scenario(a.scenario);
+  sim::prepare_output_folder(a.out);  // a file or an unwritable place fails before the episode
   sim::RunOptions options;
   options.policy = a.policy;
   options.seed = a.seed;
@@ -52,7 +53,6 @@ int run(const RunArgs& a) {
   eval::MetricValues metrics =
       eval::compute_metrics(result.log, sim::episode_info(scenario), a.metrics_profile);
 
-  std::filesystem::create_directories(a.out);
   auto summary = sim::with_timings(sim::episode_summary(scenario, options, result, metrics), result);
   summary["metrics_profile"] = a.metrics_profile;
   sim::write_file_atomic(a.out + "/episode.json", summary.dump(2) + "\n");
@@ -81,9 +81,10 @@ CommandRegistrar reg("run", [](CLI::App& app) -> std::function<int()> {
   auto* cmd = app.add_subcommand("run", "Run one closed-loop episode of a scenario");
   cmd->add_option("scenario", args->scenario, "Scenario YAML file")->required();
   cmd->add_option("--policy", args->policy, "Policy name (default: the scenario's policy)");
-  cmd->add_option("--seed", args->seed, "Episode seed");
+  cmd->add_option("--seed", args->seed, "Episode seed")->transform(SeedRange());
   cmd->add_option("--out", args->out, "Output folder")->capture_default_str();
-  cmd->add_option("--max-time", args->max_time, "Time limit in s (default: the scenario's)");
+  cmd->add_option("--max-time", args->max_time, "Time limit in s (default: the scenario's)")
+      ->check(RealRange(0, scenarios::kMaxEpisodeTime));
   cmd->add_option("--model", args->model_dir, "Model folder for model-backed policies");
   cmd->add_option("--endpoint", args->endpoint,
                   "openai-compatible policy: chat-completions server URL");

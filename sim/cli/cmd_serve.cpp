@@ -14,6 +14,7 @@
 #include "model/http_model_answerer.h"
 #include "model/http_server.h"
 #include "sim/cli/command.h"
+#include "sim/cli/option_ranges.h"
 
 namespace socnav::cli {
 namespace {
@@ -102,7 +103,9 @@ CommandRegistrar reg("serve", [](CLI::App& app) -> std::function<int()> {
   auto args = std::make_shared<ServeArgs>();
   auto* cmd = app.add_subcommand("serve", "Serve the model behind an OpenAI-compatible chat API");
   cmd->add_option("--model", args->model_dir, "Checkpoint folder (default: the embedded model)");
-  cmd->add_option("--port", args->port, "TCP port (0: any free port)")->capture_default_str();
+  cmd->add_option("--port", args->port, "TCP port (0: any free port)")
+      ->transform(IntRange(0, 65535))
+      ->capture_default_str();
   cmd->add_option("--host", args->host, "Address to listen on")->capture_default_str();
   cmd->add_option("--name", args->name, "Model name reported by the API")->capture_default_str();
   cmd->add_option("--answerer", args->answerer,

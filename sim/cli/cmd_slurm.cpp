@@ -20,6 +20,7 @@
 #include "eval/metrics.h"
 #include "scenarios/suite.h"
 #include "sim/cli/command.h"
+#include "sim/cli/option_ranges.h"
 #include "sim/core/input_error.h"
 #include "sim/results_db.h"
 #include "sim/sweep.h"
@@ -553,15 +554,19 @@ CommandRegistrar reg("slurm", [](CLI::App& app) -> std::function<int()> {
                                   "Output folder (shards/K, slurm/ job scripts, "
                                   "merged results)");
   auto* tasks_opt = cmd->add_option("--tasks", a->tasks, "Array tasks = shards");
+  tasks_opt->transform(IntRange(1, 1000000));
   cmd->add_option("--partition", a->partition, "Slurm partition (default: the cluster's)");
   cmd->add_option("--time", a->time, "Time limit per task, Slurm format (e.g. 30, 2:00:00)");
-  cmd->add_option("--cpus", a->cpus, "CPUs per task (the sweep's -j)")->capture_default_str();
+  cmd->add_option("--cpus", a->cpus, "CPUs per task (the sweep's -j)")
+      ->transform(IntRange(1, 256))
+      ->capture_default_str();
   cmd->add_flag("--submit", a->submit,
                 "Submit through sbatch (only missing or incomplete "
                 "shards)");
   cmd->add_option("--metrics-profile", a->metrics_profile, "Passed to socnav sweep")
       ->capture_default_str();
-  cmd->add_option("--max-time", a->max_time, "Passed to socnav sweep");
+  cmd->add_option("--max-time", a->max_time, "Passed to socnav sweep")
+      ->check(RealRange(0, scenarios::kMaxEpisodeTime));
   cmd->add_option("--planner", a->planner, "Passed to socnav sweep")->capture_default_str();
   cmd->add_option("--model", a->model_dir, "Passed to socnav sweep (made absolute)");
   cmd->add_option("--endpoint", a->endpoint, "Passed to socnav sweep");

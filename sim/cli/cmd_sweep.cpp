@@ -6,6 +6,7 @@
 #include "eval/metrics.h"
 #include "sim/cli/command.h"
 #include "sim/cli/frame_renderer.h"
+#include "sim/cli/option_ranges.h"
 #include "sim/results_db.h"
 #include "sim/sweep.h"
 
@@ -27,18 +28,37 @@ struct SweepArgs {
   std::string api_model;
 };
 
-// "I/N" -> (I, N), 0 <= I < N.
-std::pair<int, int> parse_shard(const std::string& s) {
-  int i = 0, n = 0;
-  char slash = 0, extra = 0;
-  if (std::sscanf(s.c_str(), "%d %c %d %c", &i, &slash, &n, &extra) != 3 || slash != '/' ||
-      n < 1 || i < 0 || i >= n)
-    throw UsageError("--shard expects I/N with 0 <= I < N (e.g. 0/4), got '" + s + "'");
-  return {i, n};
+constexpr long kMaxShards = 1000000;
+
+// "I/N" -> (I, N), 0 <= I < N <= kMaxShards, both in decimal digits (no wrap-around); false
+// when `s` is not that.
+bool parse_shard(const std::string& s, int* index, int* count) {
+  const size_t slash = s.find('/');
+  if (slash == std::string::npos) return false;
+  auto number = [](const std::string& digits, long* out) {
+    if (digits.empty() || digits.size() > 7 ||
+        digits.find_first_not_of("0123456789") != std::string::npos)
+      return false;
+    *out = std::stol(digits);
+    return true;
+  };
+  long i = 0, n = 0;
+  if (!number(s.substr(0, slash), &i) || !number(s.substr(slash + 1), &n)) return false;
+  if (n < 1 || n > kMaxShards || i >= n) return false;
+  *index = static_cast<int>(i);
+  *count = static_cast<int>(n);
+  return true;
+}
+
+std::string shard_expected(const std::string& s) {
+  return "expected I/N with 0 <= I < N <= " + std::to_string(kMaxShards) + " (e.g. 0/4), got '" +
+         s + "'";
 }
 
 int run(const SweepArgs& a) {
-  auto [shard_index, shard_count] = parse_shard(a.shard);
+  int shard_index = 0, shard_count = 1;
+  if (!parse_shard(a.shard, &shard_index, &shard_count))
+    throw UsageError("--shard: " + shard_expected(a.shard));
   scenarios::Suite suite = scenarios::load_suite(a.suite);
   sim::SweepOptions o;
   o.jobs = a.jobs;
@@ -86,18 +106,27 @@ CommandRegistrar reg("sweep", [](CLI::App& app) -> std::function<int()> {
   auto* cmd = app.add_subcommand("sweep", "Run every episode of a suite in parallel into a "
                                           "results database");
   cmd->add_option("suite", a->suite, "Suite YAML file")->required();
-  cmd->add_option("-j,--jobs", a->jobs, "Worker threads")->capture_default_str();
+  cmd->add_option("-j,--jobs", a->jobs, "Worker threads")
+      ->transform(IntRange(1, 256))
+      ->capture_default_str();
   cmd->add_option("--out", a->out, "Output folder (results.sqlite, results.csv)")
       ->capture_default_str();
   cmd->add_flag("--resume", a->resume, "Continue the folder's results: run only what is missing");
   cmd->add_flag("--retry-failed", a->retry_failed, "With --resume: run failed episodes again");
   cmd->add_option("--shard", a->shard, "Run shard I of N (0-based, every N-th episode)")
+      ->check(CLI::Validator(
+          [](std::string& s) {
+            int i = 0, n = 0;
+            return parse_shard(s, &i, &n) ? std::string() : shard_expected(s);
+          },
+          "I/N"))
       ->capture_default_str();
   cmd->add_option("--metrics-profile", a->metrics_profile,
                   "Metric definitions: socnav, hunav, socnavbench, crowdnav, sean, francis")
       ->capture_default_str();
   cmd->add_option("--max-time", a->max_time, "Time limit in s for every episode (default: each "
-                                             "scenario's)");
+                                             "scenario's)")
+      ->check(RealRange(0, scenarios::kMaxEpisodeTime));
   cmd->add_option("--planner", a->planner, "Planner name")->capture_default_str();
   cmd->add_option("--model", a->model_dir, "Model folder for model-backed policies");
   cmd->add_option("--endpoint", a->endpoint,

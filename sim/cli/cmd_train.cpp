@@ -8,6 +8,7 @@
 #include "model/train/train_config.h"
 #include "model/train/trainer.h"
 #include "sim/cli/command.h"
+#include "sim/cli/option_ranges.h"
 
 namespace socnav::cli {
 namespace {
@@ -82,8 +83,10 @@ CommandRegistrar reg("train", [](CLI::App& app) -> std::function<int()> {
   cmd->add_option("--init", args->init, "DPO: the SFT run to start from (folder under out)");
   cmd->add_option("--out", args->out, "Work folder (default: the config's out)");
   cmd->add_option("--data", args->data, "Dataset folder (default: the config's data)");
-  cmd->add_option("--max-steps", args->max_steps, "Stop every stage after N steps (smoke runs)");
-  cmd->add_option("--stop-after", args->stop_after, "Run at most N steps of the stage now, then save and stop");
+  cmd->add_option("--max-steps", args->max_steps, "Stop every stage after N steps (smoke runs)")
+      ->transform(IntRange(0, 1000000000));
+  cmd->add_option("--stop-after", args->stop_after, "Run at most N steps of the stage now, then save and stop")
+      ->transform(IntRange(0, 1000000000));
   cmd->add_flag("--restart", args->restart, "Ignore saved state and train the stage(s) again");
   return [args] { return run(*args); };
 });

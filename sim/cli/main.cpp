@@ -19,6 +19,10 @@ int main(int argc, char** argv) {
   CLI::App app{"socnav: closed-loop social-navigation simulator"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "socnav 0.1.0");
+  // A bad option is one line, like every other input error (CLI11 adds a second by default).
+  app.failure_message([](const CLI::App*, const CLI::Error& e) {
+    return std::string("socnav: error: ") + e.what() + " (--help lists the options)\n";
+  });
   std::vector<std::pair<CLI::App*, std::function<int()>>> runners;
   for (auto& entry : cli::command_registry()) {
     size_t before = app.get_subcommands({}).size();
