@@ -9,6 +9,7 @@
 #include <opencv2/videoio.hpp>
 
 #include "sim/core/input_error.h"
+#include "sim/core/outside_file.h"
 
 namespace socnav::render {
 namespace {
@@ -68,16 +69,22 @@ void write_ids_png(const std::string& path, const std::vector<std::uint16_t>& id
   write(path, mat);
 }
 
+// The one reader for outside files (regular files only, size-capped), then decode from memory.
+static cv::Mat decode_file(const std::string& path, int flags) {
+  const std::string bytes = sim::read_outside_file(path);
+  const cv::Mat raw(1, static_cast<int>(bytes.size()), CV_8UC1,
+                    const_cast<char*>(bytes.data()));
+  return bytes.empty() ? cv::Mat() : cv::imdecode(raw, flags);
+}
+
 sim::Image read_png(const std::string& path) {
-  if (!std::filesystem::exists(path)) throw InputError({path}, "no such file");
-  cv::Mat bgr = cv::imread(path, cv::IMREAD_COLOR);
+  cv::Mat bgr = decode_file(path, cv::IMREAD_COLOR);
   if (bgr.empty()) throw InputError({path}, "cannot read image");
   return from_bgr(bgr);
 }
 
 std::vector<std::uint16_t> read_png16(const std::string& path, int& width, int& height) {
-  if (!std::filesystem::exists(path)) throw InputError({path}, "no such file");
-  cv::Mat mat = cv::imread(path, cv::IMREAD_UNCHANGED);
+  cv::Mat mat = decode_file(path, cv::IMREAD_UNCHANGED);
   if (mat.empty()) throw InputError({path}, "cannot read image");
   if (mat.type() != CV_16UC1) throw InputError({path}, "expected a 16-bit single-channel PNG");
   width = mat.cols;
@@ -92,6 +99,13 @@ std::vector<std::uint16_t> read_png16(const std::string& path, int& width, int& 
 namespace {
 
 cv::VideoCapture open_video(const std::string& path) {
+  // Regular files only: FFmpeg would block on a FIFO. (Not read into memory: videos are large.)
+  std::error_code ec;
+  const auto type = std::filesystem::status(path, ec).type();
+  if (type == std::filesystem::file_type::not_found) throw InputError({path}, "no such file");
+  if (ec) throw InputError({path}, "cannot open: " + ec.message());
+  if (type != std::filesystem::file_type::regular)
+    throw InputError({path}, "is not a regular file (a folder, FIFO, socket or device?)");
   cv::VideoCapture capture(path, cv::CAP_FFMPEG);
   if (!capture.isOpened()) throw InputError({path}, "cannot read video");
   return capture;

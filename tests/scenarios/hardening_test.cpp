@@ -15,6 +15,7 @@
 #include <functional>
 
 #include "agents/crowd/crowd.h"
+#include "render/image_io.h"
 #include "scenarios/library.h"
 #include "scenarios/scenario.h"
 #include "scenarios/value.h"
@@ -303,6 +304,25 @@ TEST_F(Hardening, ScenarioPathsWithFilesystemErrorsAreInputErrors) {
       << v.out;
   EXPECT_CLI_ERROR(socnav(run_args(long_path)), long_path + ": ", "File name too long");
   EXPECT_CLI_ERROR(socnav(run_args(path("fifo"))), path("fifo") + ": ", "is not a regular file");
+}
+
+// render's image and video readers go through the same reader (no hanging case here: the
+// regular-file check is what is tested, in-process, on cases that fail fast if it regressed).
+TEST_F(Hardening, ImageReadersReadOnlyRegularFiles) {
+  make_specials();
+  fs::create_directories(dir_ / "folder");
+  EXPECT_ONE_LINE_ERROR(error_of([&] { render::read_png(path("folder")); }), path("folder") + ": ",
+                        "is a folder");
+  EXPECT_ONE_LINE_ERROR(error_of([&] { render::read_png(path("loop_a")); }), path("loop_a") + ": ",
+                        "Too many levels of symbolic links");
+  int w = 0, h = 0;
+  EXPECT_ONE_LINE_ERROR(error_of([&] { render::read_png16(path("folder"), w, h); }),
+                        path("folder") + ": ", "is a folder");
+  EXPECT_ONE_LINE_ERROR(error_of([&] { render::read_video_frame(path("folder"), 0); }),
+                        path("folder") + ": ", "is not a regular file");
+  write("empty.png", "");
+  EXPECT_ONE_LINE_ERROR(error_of([&] { render::read_png(path("empty.png")); }),
+                        path("empty.png") + ": ", "cannot read image");
 }
 
 // ---- Class 2: a small file cannot expand into unbounded memory or time.
