@@ -6,6 +6,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "model/train/png_image.h"
 #include "sim/core/outside_file.h"
 #include "sim/core/input_error.h"
 
@@ -152,6 +153,19 @@ sim::Image decode_image(const std::string& bytes, const std::string& what, long 
     throw std::invalid_argument(what + ": " + std::to_string(header.width) + "x" +
                                 std::to_string(header.height) + " is larger than allowed (" +
                                 std::to_string(max_pixels) + " pixels)");
+  if (header.format == "png") {
+    // libpng through model/train/png_image: errors come back as exceptions, nothing is printed
+    // (OpenCV lets libpng write "libpng error: ..." to stderr first).
+    sim::Image out;
+    try {
+      out = train::decode_png(std::vector<unsigned char>(bytes.begin(), bytes.end()), what);
+    } catch (const InputError& e) {
+      throw std::invalid_argument(what + ": not a readable image (" + e.message() + ")");
+    }
+    if (out.width != header.width || out.height != header.height)
+      throw std::invalid_argument(what + ": decoded size differs from the png header");
+    return out;
+  }
   std::vector<uchar> buf(bytes.begin(), bytes.end());
   cv::Mat bgr;
   try {

@@ -1,7 +1,9 @@
 // Incremental HTTP/1.1 request decoder with limits. See http_request.h.
 #include "model/http_request.h"
 
-#include <cstdio>
+#include <algorithm>
+
+#include "sim/core/utf8.h"
 
 namespace socnav::model {
 namespace {
@@ -49,43 +51,15 @@ std::vector<std::string> list_elements(const std::string& value) {
   return out;
 }
 
-// Length of the valid UTF-8 sequence at s[i], or 0 when it is not one.
-size_t utf8_sequence(const std::string& s, size_t i) {
-  const unsigned char c = static_cast<unsigned char>(s[i]);
-  if (c < 0x80) return 1;
-  size_t n = c >= 0xF0 && c <= 0xF4 ? 4 : c >= 0xE0 ? 3 : c >= 0xC2 && c <= 0xDF ? 2 : 0;
-  if (n == 0 || c > 0xF4 || i + n > s.size()) return 0;
-  const unsigned char c1 = static_cast<unsigned char>(s[i + 1]);
-  if ((c1 & 0xC0) != 0x80) return 0;
-  if ((c == 0xE0 && c1 < 0xA0) || (c == 0xED && c1 > 0x9F) || (c == 0xF0 && c1 < 0x90) ||
-      (c == 0xF4 && c1 > 0x8F))
-    return 0;  // overlong, surrogate, above U+10FFFF
-  for (size_t k = 2; k < n; ++k)
-    if ((static_cast<unsigned char>(s[i + k]) & 0xC0) != 0x80) return 0;
-  return n;
-}
-
 }  // namespace
 
 std::string printable(const std::string& text, size_t max_bytes) {
-  std::string out;
-  for (size_t i = 0; i < text.size();) {
-    if (out.size() >= max_bytes) return out + "...";
-    const unsigned char c = static_cast<unsigned char>(text[i]);
-    size_t n = utf8_sequence(text, i);
-    if (n == 1 && c >= 0x20 && c != 0x7F && c != '\\') {
-      out += static_cast<char>(c);
-    } else if (n > 1) {
-      out.append(text, i, n);
-    } else {
-      char hex[8];
-      std::snprintf(hex, sizeof(hex), "\\x%02X", c);
-      out += c == '\\' ? std::string("\\\\") : std::string(hex);
-      n = 1;
-    }
-    i += n;
-  }
-  return out;
+  // Escaping at most grows the text, so a prefix of 4 x max_bytes is enough to escape.
+  std::string e = sim::escape_for_message(text.size() > 4 * max_bytes ? text.substr(0, 4 * max_bytes) : text);
+  if (e.size() <= max_bytes) return e;
+  size_t cut = max_bytes;
+  while (cut > 0 && (static_cast<unsigned char>(e[cut]) & 0xC0) == 0x80) --cut;  // whole characters
+  return e.substr(0, cut) + "...";
 }
 
 const std::string* HttpRequest::header(const std::string& lower_name) const {
