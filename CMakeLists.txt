@@ -39,3 +39,6 @@ if(SOCNAV_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
+
+# The Python binding (after enable_testing, so its pytest run registers with ctest).
+add_subdirectory(python)

@@ -46,7 +46,9 @@ Episode::Episode(const scenarios::Scenario& scenario, const RunOptions& options)
   policy_options.endpoint = options.endpoint;
   policy_options.api_model = options.api_model;
   policy_options.seed = options.seed;
-  policy_ = agents::make_policy(policy_name_, scenario.policy, scenario, policy_options);
+  policy_ = options.make_policy
+                ? options.make_policy()
+                : agents::make_policy(policy_name_, scenario.policy, scenario, policy_options);
   planner_ = agents::make_planner(options.planner);
   if (policy_->needs_image() && !options.render_frame) {
     throw std::runtime_error("policy '" + policy_name_ + "' needs camera frames but no renderer "
@@ -68,6 +70,8 @@ Snapshot Episode::snapshot() const {
 bool Episode::decision_due() const { return !done() && step_index_ >= next_decision_step_; }
 
 const Image& Episode::sense() {
+  // A decision still pending past this step drops this one: no frame needed.
+  if (pending_ && step_index_ < pending_->step) return frame_;
   if (policy_->needs_image() || options_.on_decision) {
     if (options_.render_frame) timed("render", [&] { frame_ = options_.render_frame(snapshot(), scenario_); });
   }
@@ -75,17 +79,62 @@ const Image& Episode::sense() {
 }
 
 void Episode::decide() {
-  Snapshot snap = snapshot();
-  agents::Observation obs{snap, scenario_, frame_.empty() ? nullptr : &frame_};
-  timed("policy", [&] { last_decision_ = policy_->decide(obs); });
-
+  long period_steps = std::max(1L, std::lround(scenario_.decision_period / scenario_.physics_dt));
+  next_decision_step_ = step_index_ + period_steps;
+  stage_pending_decision();  // one that reaches the robot now does not block this one
   DecisionRecord rec;
   rec.t = t_;
-  rec.text = last_decision_.text;
-  rec.action = agents::format_action(last_decision_.action);
-  rec.status = last_decision_.status;
-  rec.timings_ms = last_decision_.timings_ms;
+  if (pending_) {  // the previous decision has not reached the robot yet
+    rec.status = kDroppedDecision;
+    log_.decisions.push_back(std::move(rec));
+    return;
+  }
+  Snapshot snap = snapshot();
+  agents::Observation obs{snap, scenario_, frame_.empty() ? nullptr : &frame_};
+  agents::Decision decision;
+  auto start = Clock::now();
+  timed("policy", [&] { decision = policy_->decide(obs); });
+  double policy_ms = std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+  rec.text = decision.text;
+  rec.action = agents::format_action(decision.action);
+  rec.status = decision.status;
+  rec.timings_ms = decision.timings_ms;
+  log_.decisions.push_back(std::move(rec));
+  size_t record = log_.decisions.size() - 1;
+  const double latency = latency_of(decision, policy_ms);
+  if (latency <= 0) {
+    execute(std::move(decision), record, snap, frame_);
+    return;
+  }
+  // The robot acts at the first physics step at or after t + latency.
+  long delay = std::max(1L, static_cast<long>(std::ceil(latency / scenario_.physics_dt - 1e-9)));
+  pending_ = Pending{std::move(decision), record, std::move(snap), frame_, step_index_ + delay};
+}
 
+double Episode::latency_of(const agents::Decision& d, double policy_ms) const {
+  const scenarios::LatencySpec& l = scenario_.policy.latency;
+  auto count = [&](const char* key) {
+    auto it = d.timings_ms.find(key);
+    return it == d.timings_ms.end() ? 0.0 : it->second;
+  };
+  switch (l.kind) {
+    case scenarios::LatencySpec::Kind::kNone: return 0;
+    case scenarios::LatencySpec::Kind::kFixed: return l.seconds;
+    case scenarios::LatencySpec::Kind::kMeasured: return policy_ms / 1000;
+    case scenarios::LatencySpec::Kind::kCostModel:
+      return (policy_->needs_image() ? l.per_image : 0) +
+             l.per_prompt_token * count("prompt_tokens") +
+             l.per_generated_token * count("generated_tokens");
+  }
+  return 0;
+}
+
+// Plans the decision from the state the robot is in now and hands it to the controller.
+void Episode::execute(agents::Decision decision, size_t record, const Snapshot& snap,
+                      const Image& frame) {
+  last_decision_ = std::move(decision);
+  DecisionRecord& rec = log_.decisions[record];
+  rec.age = t_ - rec.t;
   if (!last_decision_.direct_velocity) {
     agents::PlanRequest req;
     req.t = t_;
@@ -118,10 +167,14 @@ void Episode::decide() {
   } else {
     rec.plan_status = "direct";
   }
-  log_.decisions.push_back(std::move(rec));
-  if (options_.on_decision) options_.on_decision(snap, last_decision_, trajectory_, frame_);
-  long period_steps = std::max(1L, std::lround(scenario_.decision_period / scenario_.physics_dt));
-  next_decision_step_ = step_index_ + period_steps;
+  if (options_.on_decision) options_.on_decision(snap, last_decision_, trajectory_, frame);
+}
+
+void Episode::stage_pending_decision() {
+  if (!pending_ || step_index_ < pending_->step) return;
+  Pending p = std::move(*pending_);
+  pending_.reset();
+  execute(std::move(p.decision), p.record, p.snap, p.frame);
 }
 
 void Episode::stage_crowd_and_control(agents::CrowdCommand& crowd_cmd,
@@ -233,6 +286,7 @@ void Episode::stage_terminate() {
 
 void Episode::act() {
   if (done()) return;
+  stage_pending_decision();
   agents::CrowdCommand crowd_cmd;
   agents::VelocityCommand robot_cmd;
   stage_crowd_and_control(crowd_cmd, robot_cmd);

@@ -8,6 +8,7 @@
 #include <functional>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "agents/crowd/crowd.h"
@@ -38,6 +39,9 @@ struct RunOptions {
   std::string model_dir;     // model-backed policies; empty: embedded default
   FrameRenderer render_frame;   // required when the policy needs images
   DecisionObserver on_decision; // optional
+  // Makes the episode's policy instead of the registry (an external driver's own policy, e.g.
+  // python/'s Env, which hands over each action between the split step's halves).
+  std::function<std::unique_ptr<agents::Policy>()> make_policy;
   std::string endpoint;      // openai-compatible policy: chat-completions URL; empty: the YAML's
   std::string api_model;     // openai-compatible policy: request model name; empty: the YAML's
 };
@@ -75,6 +79,9 @@ class Episode {
   void stage_crowd_and_control(agents::CrowdCommand& crowd_cmd, agents::VelocityCommand& robot_cmd);
   void stage_physics(const agents::CrowdCommand& crowd_cmd, const agents::VelocityCommand& cmd);
   void stage_record();
+  void stage_pending_decision();
+  void execute(agents::Decision decision, size_t record, const Snapshot& snap, const Image& frame);
+  double latency_of(const agents::Decision& d, double policy_ms) const;
   void stage_terminate();
 
   const scenarios::Scenario& scenario_;
@@ -93,6 +100,16 @@ class Episode {
   agents::RobotLimits limits_;
   agents::Trajectory trajectory_;
   agents::Decision last_decision_;
+  // A decision made but not yet acted on (policy.latency): what, its DecisionRecord's index, the
+  // snapshot and frame it saw and the step at which the robot starts acting on it.
+  struct Pending {
+    agents::Decision decision;
+    size_t record = 0;
+    Snapshot snap;
+    Image frame;
+    long step = 0;
+  };
+  std::optional<Pending> pending_;
 
   RobotState robot_;
   std::vector<PersonState> people_;

@@ -2,6 +2,7 @@
 // Policies decide, at each decision step, what the robot should do, in words and as an Action.
 // Every policy (the E-SocialNav model, the oracle, the classical baselines) writes its action as
 // the same sentences, so they are all compared on the same terms.
+#include <functional>
 #include <map>
 #include <memory>
 #include <string>
@@ -52,5 +53,13 @@ std::unique_ptr<Policy> make_policy(const std::string& name, const scenarios::Po
                                     const scenarios::Scenario& scenario,
                                     const PolicyOptions& options);
 std::vector<std::string> policy_names();
+
+// Policies added at run time by an embedding program (a Python function inside a sweep,
+// python/): make_policy finds them by name like the built-in ones. A name already known throws
+// std::invalid_argument; unregister_policy forgets one (unknown names are ignored). Thread-safe.
+using PolicyFactory = std::function<std::unique_ptr<Policy>(
+    const scenarios::PolicySpec&, const scenarios::Scenario&, const PolicyOptions&)>;
+void register_policy(const std::string& name, PolicyFactory factory);
+void unregister_policy(const std::string& name);
 
 }  // namespace socnav::agents

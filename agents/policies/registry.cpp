@@ -2,6 +2,7 @@
 // YAML. Parameters in the scenario's policy block belong to the policy named there; another
 // policy chosen on the command line starts from its defaults.
 #include <functional>
+#include <mutex>
 #include <stdexcept>
 
 #include "agents/policies/baselines.h"
@@ -42,12 +43,43 @@ const std::vector<std::pair<std::string, Factory>>& factories() {
   return kFactories;
 }
 
+// Run-time registrations (register_policy), after the built-in ones in policy_names().
+std::mutex& added_mutex() {
+  static std::mutex m;
+  return m;
+}
+std::vector<std::pair<std::string, Factory>>& added() {
+  static std::vector<std::pair<std::string, Factory>> kAdded;
+  return kAdded;
+}
+
 }  // namespace
 
 std::vector<std::string> policy_names() {
   std::vector<std::string> names;
   for (const auto& [name, factory] : factories()) names.push_back(name);
+  std::lock_guard<std::mutex> lock(added_mutex());
+  for (const auto& [name, factory] : added()) names.push_back(name);
   return names;
+}
+
+void register_policy(const std::string& name, PolicyFactory factory) {
+  if (name.empty() || !factory) throw std::invalid_argument("register_policy: empty name or factory");
+  for (const auto& n : policy_names())
+    if (n == name)
+      throw std::invalid_argument(sim::escape_for_message("policy '" + name + "' already exists"));
+  std::lock_guard<std::mutex> lock(added_mutex());
+  added().emplace_back(name, std::move(factory));
+}
+
+void unregister_policy(const std::string& name) {
+  std::lock_guard<std::mutex> lock(added_mutex());
+  auto& a = added();
+  for (auto it = a.begin(); it != a.end(); ++it)
+    if (it->first == name) {
+      a.erase(it);
+      return;
+    }
 }
 
 std::unique_ptr<Policy> make_policy(const std::string& name, const scenarios::PolicySpec& spec,
@@ -58,6 +90,13 @@ std::unique_ptr<Policy> make_policy(const std::string& name, const scenarios::Po
   if (spec.name != name || !spec.params.is_map()) own.params = scenarios::Value::empty_map();
   for (const auto& [n, factory] : factories())
     if (n == name) return factory(own, scenario, options);
+  Factory found;
+  {
+    std::lock_guard<std::mutex> lock(added_mutex());
+    for (const auto& [n, factory] : added())
+      if (n == name) found = factory;
+  }
+  if (found) return found(own, scenario, options);
   std::string known;
   for (const auto& n : policy_names()) known += (known.empty() ? "" : ", ") + n;
   const std::string message = "unknown policy '" + name + "' (known: " + known + ")";
