@@ -58,6 +58,7 @@ const std::vector<std::unique_ptr<Metric>>& metric_catalogue() {
     detail::add_hunav_metrics(b);
     detail::add_socnavbench_sean_metrics(b);
     detail::add_crowdnav_metrics(b);
+    detail::add_decision_metrics(b);
     return out;
   }();
   return catalogue;

@@ -29,6 +29,7 @@ void add_motion_metrics(CatalogueBuilder& b);
 void add_safety_metrics(CatalogueBuilder& b);
 void add_proxemics_metrics(CatalogueBuilder& b);
 void add_impact_metrics(CatalogueBuilder& b);
+void add_decision_metrics(CatalogueBuilder& b);  // metrics_outcome.cpp, last in the catalogue
 // Shared by families.
 double heading_change(const MetricContext& c);  // rad, sum of |wrap(dtheta)|
 // Time (s) until two discs with combined radius `radius` touch, moving with constant relative

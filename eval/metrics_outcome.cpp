@@ -1,5 +1,7 @@
 // Outcome and efficiency: success, collisions by kind and fault, timeout, time to goal, path
-// length, SPL, STL, path length ratio, failure to progress, stalled time.
+// length, SPL, STL, path length ratio, failure to progress, stalled time; decision age and
+// dropped decisions (policy.latency).
+#include <algorithm>
 #include <cmath>
 
 #include "eval/catalogue.h"
@@ -111,6 +113,33 @@ void add_outcome_metrics(CatalogueBuilder& b) {
               t += c.dt;
           }
           return t;
+        });
+}
+
+// The policy's latency on the simulation clock (scenario policy.latency): how old a decision's
+// frame was when the robot acted on it, and how many decisions were dropped while one was
+// pending. A decision still pending when the episode ended was never acted on: not counted.
+void add_decision_metrics(CatalogueBuilder& b) {
+  b.set_family("decisions");
+  auto ages = [](C c) {
+    std::vector<double> a;
+    for (const auto& d : c.log.decisions)
+      if (!d.plan_status.empty()) a.push_back(d.age);
+    return a;
+  };
+  b.add("decision_age_avg", "s", Better::kLower,
+        "mean time from a decision's frame to the robot acting on it (policy.latency)",
+        [ages](C c) { return mean_of(ages(c)); });
+  b.add("decision_age_max", "s", Better::kLower, "the largest such age", [ages](C c) {
+    std::vector<double> a = ages(c);
+    return a.empty() ? kNaN : *std::max_element(a.begin(), a.end());
+  });
+  b.add("dropped_decisions", "count", Better::kLower,
+        "decisions due while the previous one was still pending (policy.latency)", [](C c) {
+          double n = 0;
+          for (const auto& d : c.log.decisions)
+            if (d.status == sim::kDroppedDecision) n += 1;
+          return n;
         });
 }
 

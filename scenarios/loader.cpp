@@ -224,17 +224,43 @@ CrowdSpec parse_crowd(const Value& v) {
   return c;
 }
 
+// policy.latency: none | measured | SECONDS | {per_image, per_prompt_token, per_generated_token}.
+LatencySpec parse_latency(const Value& v) {
+  constexpr double kMaxLatency = 60;  // s
+  LatencySpec l;
+  if (v.is_map()) {
+    v.check_keys({"per_image", "per_prompt_token", "per_generated_token"});
+    l.kind = LatencySpec::Kind::kCostModel;
+    l.per_image = v.number("per_image", 0, 0, kMaxLatency);
+    l.per_prompt_token = v.number("per_prompt_token", 0, 0, 1);
+    l.per_generated_token = v.number("per_generated_token", 0, 0, 1);
+    return l;
+  }
+  if (v.is_scalar() && (v.scalar == "none" || v.scalar == "measured")) {
+    l.kind = v.scalar == "none" ? LatencySpec::Kind::kNone : LatencySpec::Kind::kMeasured;
+    return l;
+  }
+  if (!v.is_scalar())
+    v.fail("expected none, measured, a delay in seconds or {per_image, per_prompt_token, "
+           "per_generated_token}");
+  l.seconds = v.as_number(0, kMaxLatency);
+  l.kind = l.seconds > 0 ? LatencySpec::Kind::kFixed : LatencySpec::Kind::kNone;
+  return l;
+}
+
 PolicySpec parse_policy(const Value& v) {
   PolicySpec p;
   Component c = parse_component(v, p.name);
-  if (const Value* name = v.find("name")) {
-    c.type = name->as_string();
-    auto& m = c.params.map;
-    for (auto it = m.begin(); it != m.end(); ++it) {
-      if (it->first == "name") {
-        m.erase(it);
-        break;
-      }
+  auto& m = c.params.map;
+  for (auto it = m.begin(); it != m.end();) {  // name and latency are the episode's, not params
+    if (it->first == "name") {
+      c.type = it->second.as_string();
+      it = m.erase(it);
+    } else if (it->first == "latency") {
+      p.latency = parse_latency(it->second);
+      it = m.erase(it);
+    } else {
+      ++it;
     }
   }
   p.name = c.type;

@@ -60,6 +60,28 @@ Value component(const std::string& name_key, const std::string& name, const Valu
   return b.v;
 }
 
+Value latency(const LatencySpec& l) {
+  switch (l.kind) {
+    case LatencySpec::Kind::kNone: return text("none");
+    case LatencySpec::Kind::kMeasured: return text("measured");
+    case LatencySpec::Kind::kFixed: return number(l.seconds);
+    case LatencySpec::Kind::kCostModel: {
+      MapBuilder b;
+      b.add("per_image", number(l.per_image))
+          .add("per_prompt_token", number(l.per_prompt_token))
+          .add("per_generated_token", number(l.per_generated_token));
+      return b.v;
+    }
+  }
+  return text("none");
+}
+
+Value policy(const PolicySpec& p) {
+  Value v = component("name", p.name, p.params);
+  v.map.emplace_back("latency", latency(p.latency));
+  return v;
+}
+
 Value or_empty_map(const Value& v) { return v.is_null() ? Value::empty_map() : v; }
 Value or_empty_list(const Value& v) { return v.is_null() ? list({}) : v; }
 
@@ -141,7 +163,7 @@ Value scenario_to_value(const Scenario& s) {
       .add("map", map.v)
       .add("robot", robot.v)
       .add("crowd", crowd.v)
-      .add("policy", component("name", s.policy.name, s.policy.params))
+      .add("policy", policy(s.policy))
       .add("time_limit", number(s.time_limit))
       .add("physics_dt", number(s.physics_dt))
       .add("decision_period", number(s.decision_period))

@@ -62,9 +62,22 @@ struct CrowdSpec {
   Value attributes;                // attribute distributions for the whole crowd
 };
 
+// How long a decision takes on the simulation clock (docs/scenario-format.md, policy.latency):
+// the robot acts on it that long after the frame it was made from, following its previous plan
+// meanwhile; a decision due while one is pending is dropped.
+struct LatencySpec {
+  enum class Kind { kNone, kFixed, kCostModel, kMeasured };
+  Kind kind = Kind::kNone;
+  double seconds = 0;              // kFixed
+  double per_image = 0;            // s per camera frame the policy looked at (kCostModel)
+  double per_prompt_token = 0;     // s per prompt token prefilled (kCostModel)
+  double per_generated_token = 0;  // s per generated token (kCostModel)
+};
+
 struct PolicySpec {
   std::string name = "goal-straight";
   Value params;
+  LatencySpec latency;
 };
 
 struct Scenario {

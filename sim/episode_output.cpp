@@ -59,6 +59,8 @@ nlohmann::json episode_summary(const scenarios::Scenario& scenario, const RunOpt
   j["steps"] = result.log.steps.size();
   j["physics_dt"] = scenario.physics_dt;
   j["time_limit"] = scenario.time_limit;
+  // A measured latency (the decision's own wall time) makes the episode machine-dependent.
+  j["deterministic"] = scenario.policy.latency.kind != scenarios::LatencySpec::Kind::kMeasured;
   // What an outside evaluator needs besides trajectory.csv (docs/metrics.md, "Trajectories").
   const auto& r = scenario.robot;
   j["robot"] = {{"radius", r.radius},
@@ -86,7 +88,7 @@ nlohmann::json episode_summary(const scenarios::Scenario& scenario, const RunOpt
   j["events"] = events;
   nlohmann::json decisions = nlohmann::json::array();
   for (const auto& d : result.log.decisions) {
-    decisions.push_back({{"t", d.t}, {"text", d.text}, {"action", d.action},
+    decisions.push_back({{"t", d.t}, {"age", d.age}, {"text", d.text}, {"action", d.action},
                          {"status", d.status}, {"plan_status", d.plan_status}});
   }
   j["decisions"] = decisions;

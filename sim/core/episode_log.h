@@ -29,13 +29,17 @@ struct Event {
 
 // One decision of the policy: what it said, what the robot does, and how long each part took.
 struct DecisionRecord {
-  double t = 0;
+  double t = 0;          // s, when the frame was taken and the policy asked
+  double age = 0;        // s from t until the robot acted on it (policy.latency; 0 without)
   std::string text;      // the policy's answer in words
   std::string action;    // canonical action sentence after parsing
-  std::string status;    // "ok", or why not (unparseable, planner timeout -> stop, ...)
+  std::string status;    // "ok", or why not (unparseable, planner timeout -> stop, ...);
+                         // kDroppedDecision when one was still pending (never asked)
   std::string plan_status;
   std::map<std::string, double> timings_ms;  // stage -> ms (not part of the deterministic log)
 };
+
+inline constexpr const char* kDroppedDecision = "dropped";
 
 enum class Outcome { kSuccess, kCollision, kTimeout, kRunning };
 const char* to_string(Outcome outcome);
