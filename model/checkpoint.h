@@ -22,6 +22,8 @@
 #include <string>
 #include <vector>
 
+#include "model/config.h"
+
 namespace socnav::model {
 
 struct CheckpointPart {
@@ -65,5 +67,38 @@ CheckpointLayout find_checkpoint(const std::string& dir);
 
 // Parses a JSON file; InputError "FILE:LINE:COL: ..." on bad JSON, "FILE: ..." when missing.
 nlohmann::json read_json_file(const std::string& path);
+
+// ---------------------------------------------------------------------------------------------
+// The config against the weights, before anything is allocated: a config.json whose sizes do
+// not describe the tensors (hidden_size wrong, num_hidden_layers 1 on a 2-layer checkpoint, a
+// vocabulary of 10^8) is refused from the safetensors headers alone, so a lying config costs no
+// memory.
+
+// One tensor of the model a config builds: merged name and shape (vlm.h's parameter names).
+struct ExpectedTensor {
+  std::string name;
+  std::vector<int64_t> shape;
+};
+// Exactly the parameters Vlm(config) registers (LoRA aside), in no particular order.
+std::vector<ExpectedTensor> expected_tensors(const VlmConfig& config);
+// Tensors a real checkpoint carries that the model does not build and may ignore: vision
+// encoder layers past the one the features come from, post_layernorm, SigLIP's pooling head,
+// DINOv2's final layernorm and mask token, position_ids / rotary inv_freq buffers, and
+// lm_head.weight beside tied embeddings.
+bool ignorable_extra_tensor(const VlmConfig& config, const std::string& merged_name);
+
+// One tensor as a weights file's header describes it (no data read).
+struct HeaderTensor {
+  std::string file;         // the safetensors file
+  std::string stored_name;  // as written in that file
+  std::string name;         // merged name (the part's prefix + stored_name)
+  std::vector<int64_t> shape;
+  std::string dtype;        // "F32", "BF16", ...
+};
+// Every expected tensor present once with the shape the config implies and a float dtype (F32,
+// F16, BF16, F64), and no tensor that is neither expected nor ignorable. Throws InputError
+// naming the file and tensor, and the config.json (of `layout`) whose sizes imply the shape.
+void check_checkpoint_tensors(const VlmConfig& config, const CheckpointLayout& layout,
+                              const std::vector<HeaderTensor>& header);
 
 }  // namespace socnav::model

@@ -1,6 +1,11 @@
 #include "model/config.h"
 
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
 #include <cstdlib>
+#include <limits>
+#include <tuple>
 #include <nlohmann/json.hpp>
 
 #include "sim/core/input_error.h"
@@ -14,6 +19,32 @@ using nlohmann::json;
   throw InputError({where, 0, 0}, message);
 }
 
+// Integer lookup with a default and an inclusive range, read as 64 bits so that nothing outside
+// [lo, hi] is narrowed into it.
+int64_t get_int(const json& j, const char* key, int64_t fallback, const std::string& where,
+                int64_t lo, int64_t hi) {
+  auto it = j.find(key);
+  if (it == j.end() || it->is_null()) return fallback;
+  const std::string range = lo == 1 ? "> 0 and <= " + std::to_string(hi)
+                                    : "in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
+  if (!it->is_number_integer())
+    fail(where, std::string("key \"") + key + "\": expected an integer " + range + ", got " +
+                    it->dump());
+  const bool in_range =
+      it->is_number_unsigned()
+          ? it->get<std::uint64_t>() <= static_cast<std::uint64_t>(std::max<int64_t>(hi, 0)) &&
+                static_cast<int64_t>(it->get<std::uint64_t>()) >= lo
+          : it->get<int64_t>() >= lo && it->get<int64_t>() <= hi;
+  if (!in_range)
+    fail(where, std::string("key \"") + key + "\": expected " + range + ", got " + it->dump());
+  return it->is_number_unsigned() ? static_cast<int64_t>(it->get<std::uint64_t>())
+                                  : it->get<int64_t>();
+}
+
+int get_size(const json& j, const char* key, int fallback, const std::string& where, int hi) {
+  return static_cast<int>(get_int(j, key, fallback, where, 1, hi));
+}
+
 // Typed lookup with a default: a present key of the wrong type is an error, null means default
 // (Hugging Face writes null for unset optional fields).
 template <typename T>
@@ -24,9 +55,13 @@ T get(const json& j, const char* key, T fallback, const std::string& where) {
     if constexpr (std::is_same_v<T, bool>) {
       if (!it->is_boolean()) throw std::invalid_argument("");
     } else if constexpr (std::is_integral_v<T>) {
-      if (!it->is_number_integer()) throw std::invalid_argument("");
+      // No silent narrowing: 2^32 + 128 must not become 128.
+      return static_cast<T>(get_int(j, key, fallback, where, std::numeric_limits<T>::min(),
+                                    std::numeric_limits<T>::max()));
     } else if constexpr (std::is_floating_point_v<T>) {
       if (!it->is_number()) throw std::invalid_argument("");
+      if (!std::isfinite(it->get<double>()))
+        fail(where, std::string("key \"") + key + "\": expected a finite number, got " + it->dump());
     } else {
       if (!it->is_string()) throw std::invalid_argument("");
     }
@@ -42,13 +77,48 @@ T get(const json& j, const char* key, T fallback, const std::string& where) {
 }
 
 // An id that HF may write as an int or a list of ints (eos_token_id: [2, 32000]): first one.
+// -1 (or null) means unset; anything else must be a real id (checked against the vocabulary by
+// check_token_id once vocab_size is known).
 int get_token_id(const json& j, const char* key, int fallback, const std::string& where) {
   auto it = j.find(key);
   if (it == j.end() || it->is_null()) return fallback;
-  if (it->is_number_integer()) return it->get<int>();
-  if (it->is_array() && !it->empty() && (*it)[0].is_number_integer()) return (*it)[0].get<int>();
+  const int64_t kMaxId = std::numeric_limits<int>::max();
+  if (it->is_number_integer()) return static_cast<int>(get_int(j, key, fallback, where, -1, kMaxId));
+  if (it->is_array() && !it->empty()) {
+    json first = json::object();
+    for (const auto& id : *it) {
+      first[key] = id;
+      get_int(first, key, -1, where, -1, kMaxId);  // every id of the list, in range
+    }
+    first[key] = (*it)[0];
+    return static_cast<int>(get_int(first, key, -1, where, -1, kMaxId));
+  }
   fail(where, std::string("key \"") + key + "\": expected a token id, got " + it->dump());
 }
+
+// A token id the config names must index the embedding table (an eos the model can never emit
+// would let generation run to max_tokens without a word).
+void check_token_id(const json& j, const char* key, int vocab_size, const std::string& where) {
+  auto it = j.find(key);
+  if (it == j.end() || it->is_null()) return;
+  std::vector<json> ids = it->is_array() ? std::vector<json>(it->begin(), it->end())
+                                         : std::vector<json>{*it};
+  for (const auto& id : ids)
+    if (id.is_number_integer() && id.get<int64_t>() >= vocab_size)
+      fail(where, std::string("key \"") + key + "\": token id " + id.dump() +
+                      " is outside the vocabulary (vocab_size " + std::to_string(vocab_size) +
+                      ")");
+}
+
+// Upper bounds on config sizes: far above any released model, far below what overflows an int
+// in the shape arithmetic (a grid squared, vocab x hidden in 64 bits). The exact sizes are then
+// checked against the weights' header before anything is allocated (model/checkpoint.h).
+constexpr int kMaxWidth = 1 << 20;      // hidden, intermediate, head_dim, heads
+constexpr int kMaxVocab = 1 << 24;      // vocab_size
+constexpr int kMaxLayers = 1 << 12;     // num_hidden_layers
+constexpr int kMaxImagePx = 1 << 14;    // image_size, patch_size, processor sizes
+constexpr int kMaxChannels = 64;        // num_channels
+constexpr int kMaxPositions = 1 << 24;  // max_position_embeddings, tokenizer_model_max_length
 
 void require_positive(int value, const char* key, const std::string& where) {
   if (value <= 0)
@@ -135,23 +205,28 @@ VisionConfig parse_vision_config(const json& j_in, const std::string& where) {
     fail(where, "vision config: model_type \"" + model_type +
                     "\" is not supported (known: siglip_vision_model, clip_vision_model, dinov2)");
   }
-  c.hidden_size = get<int>(j, "hidden_size", c.hidden_size, where);
-  c.num_layers = get<int>(j, "num_hidden_layers", c.num_layers, where);
-  c.num_heads = get<int>(j, "num_attention_heads", c.num_heads, where);
-  c.num_channels = get<int>(j, "num_channels", c.num_channels, where);
-  c.image_size = get<int>(j, "image_size", c.image_size, where);
-  c.patch_size = get<int>(j, "patch_size", c.patch_size, where);
+  c.hidden_size = get_size(j, "hidden_size", c.hidden_size, where, kMaxWidth);
+  c.num_layers = get_size(j, "num_hidden_layers", c.num_layers, where, kMaxLayers);
+  c.num_heads = get_size(j, "num_attention_heads", c.num_heads, where, kMaxWidth);
+  c.num_channels = get_size(j, "num_channels", c.num_channels, where, kMaxChannels);
+  c.image_size = get_size(j, "image_size", c.image_size, where, kMaxImagePx);
+  c.patch_size = get_size(j, "patch_size", c.patch_size, where, kMaxImagePx);
   c.layer_norm_eps = get<double>(j, "layer_norm_eps", c.layer_norm_eps, where);
   c.hidden_act = get<std::string>(j, "hidden_act", c.hidden_act, where);
   if (c.arch == VisionArch::kDinov2) {
     double mlp_ratio = get<double>(j, "mlp_ratio", 4.0, where);
-    c.intermediate_size = static_cast<int>(c.hidden_size * mlp_ratio);
+    const double intermediate = c.hidden_size * mlp_ratio;
+    if (!(intermediate >= 1 && intermediate <= kMaxWidth))
+      fail(where, "key \"mlp_ratio\": " + std::to_string(mlp_ratio) + " x hidden_size " +
+                      std::to_string(c.hidden_size) + " is out of range [1, " +
+                      std::to_string(kMaxWidth) + "]");
+    c.intermediate_size = static_cast<int>(intermediate);
     c.qkv_bias = get<bool>(j, "qkv_bias", true, where);
     c.layerscale_value = get<double>(j, "layerscale_value", 1.0, where);
     if (get<bool>(j, "use_swiglu_ffn", false, where))
       fail(where, "dinov2: use_swiglu_ffn (the giant model) is not supported");
   } else {
-    c.intermediate_size = get<int>(j, "intermediate_size", c.intermediate_size, where);
+    c.intermediate_size = get_size(j, "intermediate_size", c.intermediate_size, where, kMaxWidth);
   }
   require_positive(c.hidden_size, "hidden_size", where);
   require_positive(c.num_layers, "num_hidden_layers", where);
@@ -221,17 +296,17 @@ ImageProcessorConfig parse_processor_config(const json& j, ImageProcessorConfig 
     if (it->is_number_integer()) {
       // Older configs: an int means shortest edge for CLIP-style processors, square otherwise.
       if (p.resize == ImageProcessorConfig::Resize::kShortestEdge)
-        p.shortest_edge = it->get<int>();
+        p.shortest_edge = get_size(j, "size", 0, where, kMaxImagePx);
       else
-        p.height = p.width = it->get<int>();
+        p.height = p.width = get_size(j, "size", 0, where, kMaxImagePx);
     } else if (it->is_object()) {
       if (it->contains("shortest_edge")) {
         p.resize = ImageProcessorConfig::Resize::kShortestEdge;
-        p.shortest_edge = get<int>(*it, "shortest_edge", p.shortest_edge, where);
+        p.shortest_edge = get_size(*it, "shortest_edge", p.shortest_edge, where, kMaxImagePx);
       } else {
         p.resize = ImageProcessorConfig::Resize::kExact;
-        p.height = get<int>(*it, "height", p.height, where);
-        p.width = get<int>(*it, "width", p.width, where);
+        p.height = get_size(*it, "height", p.height, where, kMaxImagePx);
+        p.width = get_size(*it, "width", p.width, where, kMaxImagePx);
       }
     } else {
       fail(where, "key \"size\": expected an integer or an object, got " + it->dump());
@@ -240,10 +315,10 @@ ImageProcessorConfig parse_processor_config(const json& j, ImageProcessorConfig 
   p.center_crop = get<bool>(j, "do_center_crop", p.center_crop, where);
   if (auto it = j.find("crop_size"); it != j.end() && !it->is_null()) {
     if (it->is_number_integer()) {
-      p.crop_height = p.crop_width = it->get<int>();
+      p.crop_height = p.crop_width = get_size(j, "crop_size", 0, where, kMaxImagePx);
     } else if (it->is_object()) {
-      p.crop_height = get<int>(*it, "height", p.crop_height, where);
-      p.crop_width = get<int>(*it, "width", p.crop_width, where);
+      p.crop_height = get_size(*it, "height", p.crop_height, where, kMaxImagePx);
+      p.crop_width = get_size(*it, "width", p.crop_width, where, kMaxImagePx);
     } else {
       fail(where, "key \"crop_size\": expected an integer or an object, got " + it->dump());
     }
@@ -326,8 +401,6 @@ LmConfig parse_lm_config(const json& j, const std::string& where) {
     c.parallel_residual = false;
     c.bos_token_id = 1;
     c.eos_token_id = 2;
-    if (j.contains("rope_scaling") && !j["rope_scaling"].is_null())
-      fail(where, "llama: rope_scaling is not supported, got " + j["rope_scaling"].dump());
   } else if (model_type == "stablelm" || model_type == "stablelm_epoch") {
     // stablelm_epoch is the older remote-code name of the same network (rope_pct, norm_eps).
     c.arch = LmArch::kStableLm;
@@ -352,20 +425,26 @@ LmConfig parse_lm_config(const json& j, const std::string& where) {
     fail(where, "language model config: model_type \"" + model_type +
                     "\" is not supported (known: phi, llama, stablelm)");
   }
-  c.vocab_size = get<int>(j, "vocab_size", c.vocab_size, where);
-  c.hidden_size = get<int>(j, "hidden_size", c.hidden_size, where);
-  c.intermediate_size = get<int>(j, "intermediate_size", c.intermediate_size, where);
-  c.num_layers = get<int>(j, "num_hidden_layers", c.num_layers, where);
-  c.num_heads = get<int>(j, "num_attention_heads", c.num_heads, where);
-  c.num_kv_heads = get<int>(j, "num_key_value_heads", c.num_heads, where);
+  // Rope scaling (linear, dynamic, yarn, longrope, su) changes every position's rotation: a
+  // model that needs it answers garbage without it, so any architecture refuses it.
+  if (auto it = j.find("rope_scaling"); it != j.end() && !it->is_null())
+    fail(where, "key \"rope_scaling\": not supported (" + model_type + "), got " + it->dump());
+  c.vocab_size = get_size(j, "vocab_size", c.vocab_size, where, kMaxVocab);
+  c.hidden_size = get_size(j, "hidden_size", c.hidden_size, where, kMaxWidth);
+  c.intermediate_size = get_size(j, "intermediate_size", c.intermediate_size, where, kMaxWidth);
+  c.num_layers = get_size(j, "num_hidden_layers", c.num_layers, where, kMaxLayers);
+  c.num_heads = get_size(j, "num_attention_heads", c.num_heads, where, kMaxWidth);
+  c.num_kv_heads = get_size(j, "num_key_value_heads", c.num_heads, where, kMaxWidth);
   c.max_position_embeddings =
-      get<int>(j, "max_position_embeddings", c.max_position_embeddings, where);
+      get_size(j, "max_position_embeddings", c.max_position_embeddings, where, kMaxPositions);
   c.rope_theta = get<double>(j, "rope_theta", c.rope_theta, where);
   c.hidden_act = get<std::string>(j, "hidden_act", c.hidden_act, where);
   c.tie_word_embeddings = get<bool>(j, "tie_word_embeddings", c.tie_word_embeddings, where);
   c.bos_token_id = get_token_id(j, "bos_token_id", c.bos_token_id, where);
   c.eos_token_id = get_token_id(j, "eos_token_id", c.eos_token_id, where);
   c.pad_token_id = get_token_id(j, "pad_token_id", c.pad_token_id, where);
+  for (const char* key : {"bos_token_id", "eos_token_id", "pad_token_id"})
+    check_token_id(j, key, c.vocab_size, where);
   require_positive(c.vocab_size, "vocab_size", where);
   require_positive(c.hidden_size, "hidden_size", where);
   require_positive(c.intermediate_size, "intermediate_size", where);
@@ -376,7 +455,7 @@ LmConfig parse_lm_config(const json& j, const std::string& where) {
   if (c.hidden_size % c.num_heads != 0)
     fail(where, "hidden_size " + std::to_string(c.hidden_size) +
                     " is not a multiple of num_attention_heads " + std::to_string(c.num_heads));
-  c.head_dim = get<int>(j, "head_dim", c.hidden_size / c.num_heads, where);
+  c.head_dim = get_size(j, "head_dim", c.hidden_size / c.num_heads, where, kMaxWidth);
   require_positive(c.head_dim, "head_dim", where);
   if (c.num_heads % c.num_kv_heads != 0)
     fail(where, "num_attention_heads " + std::to_string(c.num_heads) +
@@ -539,9 +618,19 @@ VlmConfig parse_vlm_config(const json& j, const std::string& where, const json* 
   c.processor.pad_to_square = aspect == "pad";
   c.chat_template = get<std::string>(j, "conv_version", c.chat_template, where);
   c.model_max_length =
-      get<int>(j, "tokenizer_model_max_length", c.lm.max_position_embeddings, where);
-  if (j.contains("pad_token_id") && !j["pad_token_id"].is_null() && c.lm.pad_token_id < 0)
-    c.lm.pad_token_id = get_token_id(j, "pad_token_id", -1, where);
+      get_size(j, "tokenizer_model_max_length", c.lm.max_position_embeddings, where, kMaxPositions);
+  // TinyLLaVA repeats the language model's sizes at the top: they must agree, not be ignored.
+  const std::tuple<const char*, int, int> repeated[] = {
+      {"hidden_size", c.lm.hidden_size, kMaxWidth}, {"vocab_size", c.lm.vocab_size, kMaxVocab}};
+  for (const auto& [key, lm_value, hi] : repeated) {
+    const int64_t top = get_int(j, key, lm_value, where, 1, hi);
+    if (top != lm_value)
+      fail(where, std::string("key \"") + key + "\": " + std::to_string(top) +
+                      " differs from text_config's " + std::to_string(lm_value));
+  }
+  const int top_pad = get_token_id(j, "pad_token_id", -1, where);
+  check_token_id(j, "pad_token_id", c.lm.vocab_size, where);
+  if (top_pad >= 0 && c.lm.pad_token_id < 0) c.lm.pad_token_id = top_pad;
   if (auto it = j.find("socnav_prompt_observation"); it != j.end()) {
     if (!it->is_array()) fail(where, "socnav_prompt_observation: expected a list of strings");
     for (const auto& kind : *it) {

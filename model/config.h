@@ -3,7 +3,10 @@
 // CLIP, DINOv2), the language model (Phi, Llama, StableLM), the projector and the TinyLLaVA
 // top level that ties them together. Missing keys take the Hugging Face class defaults, so a real
 // config.json and a minimal hand-written one both parse; a key of the wrong type, an unknown
-// model_type or an unsupported feature throws InputError naming the file and key. Torch-free.
+// model_type or an unsupported feature throws InputError naming the file and key. Integers are
+// read in 64 bits and range-checked (never narrowed: 2^32 + 128 is refused, not read as 128);
+// token ids must index the vocabulary. The sizes are then checked against the weights' header
+// before anything is allocated (check_checkpoint_tensors, model/checkpoint.h). Torch-free.
 #include <array>
 #include <nlohmann/json_fwd.hpp>
 #include <string>
@@ -100,7 +103,7 @@ struct LmConfig {
 };
 
 // model_type phi, llama, stablelm (or the older stablelm_epoch). Unsupported features (rope
-// scaling, qk layernorm) are refused with a clear error rather than silently ignored.
+// scaling on any of them, qk layernorm) are refused with a clear error rather than silently ignored.
 LmConfig parse_lm_config(const nlohmann::json& j, const std::string& where);
 nlohmann::json to_json(const LmConfig& c);
 

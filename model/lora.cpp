@@ -215,7 +215,7 @@ LoraConfig read_lora_config(const std::string& dir) {
   json j;
   try {
     j = json::parse(in);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {  // parse errors and 406 (a number out of range)
     throw InputError({where, 0, 0}, std::string("invalid JSON: ") + e.what());
   }
   auto bad = [&](const std::string& msg) { throw InputError({where, 0, 0}, msg); };
@@ -224,7 +224,11 @@ LoraConfig read_lora_config(const std::string& dir) {
     bad("peft_type \"" + j["peft_type"].dump() + "\" is not supported (only LORA)");
   LoraConfig c;
   try {
-    c.r = j.value("r", 8);
+    // Read in 64 bits: r 2^32 + 8 must not become 8 (and then match rank-8 tensors).
+    const int64_t r = j.value("r", int64_t{8});
+    if (r < 1 || r > (int64_t{1} << 20))
+      bad("r: expected > 0 and <= 1048576, got " + j["r"].dump());
+    c.r = static_cast<int>(r);
     c.alpha = j.value("lora_alpha", 8.0);
     c.dropout = j.contains("lora_dropout") && !j["lora_dropout"].is_null()
                     ? j["lora_dropout"].get<double>()

@@ -11,6 +11,7 @@
 #include <cstring>
 #include <limits>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <stdexcept>
 
 #include "model/checkpoint.h"
@@ -125,9 +126,34 @@ std::shared_ptr<SafetensorsFile> SafetensorsFile::open(const std::string& path) 
 
   const char* header_begin = reinterpret_cast<const char*>(bytes + 8);
   nlohmann::ordered_json header;
+  // The JSON parser keeps the last of two equal keys without a word: a tensor (or a tensor's
+  // "shape") written twice would load the wrong bytes. One key set per open object catches it.
+  std::vector<std::set<std::string>> open_objects;
+  std::vector<std::string> last_key{""};
+  auto refuse_duplicates = [&](int /*depth*/, nlohmann::ordered_json::parse_event_t event,
+                               nlohmann::ordered_json& parsed) {
+    using Event = nlohmann::ordered_json::parse_event_t;
+    if (event == Event::object_start) {
+      open_objects.emplace_back();
+      last_key.emplace_back();
+    } else if (event == Event::object_end) {
+      open_objects.pop_back();
+      last_key.pop_back();
+    } else if (event == Event::key) {
+      const std::string key = parsed.get<std::string>();
+      if (!open_objects.back().insert(key).second) {
+        if (open_objects.size() == 1) fail_tensor(path, key, "appears twice in the header");
+        fail_tensor(path, last_key[last_key.size() - 2],
+                    "key '" + key + "' appears twice in its header entry");
+      }
+      last_key.back() = key;
+    }
+    return true;
+  };
   try {
-    header = nlohmann::ordered_json::parse(header_begin, header_begin + header_len);
-  } catch (const nlohmann::json::parse_error& e) {
+    header = nlohmann::ordered_json::parse(header_begin, header_begin + header_len,
+                                           refuse_duplicates);
+  } catch (const nlohmann::json::exception& e) {  // parse errors and 406 (1e400)
     fail(path, std::string("header is not valid JSON: ") + e.what());
   }
   if (!header.is_object()) fail(path, "header must be a JSON object");
@@ -333,7 +359,59 @@ torch::Tensor expect_tensor(const SafetensorsFile& file, const std::string& name
     fail_tensor(file.path(), name,
                 "expected dtype " + safetensors_dtype_name(*dtype) + ", got " +
                     safetensors_dtype_name(file.dtype(name)));
-  return file.tensor(name);
+  torch::Tensor t = file.tensor(name);
+  expect_finite(file.path(), name, t);
+  return t;
+}
+
+namespace {
+// Counts the values whose exponent bits are all ones (NaN: mantissa non-zero, else +-inf).
+template <typename Bits>
+NonFiniteCount count_by_bits(const Bits* data, int64_t n, Bits exponent, Bits mantissa,
+                             Bits sign) {
+  NonFiniteCount out;
+  for (int64_t i = 0; i < n; ++i) {
+    const Bits b = data[i];
+    if ((b & exponent) != exponent) continue;
+    if (out.count++ == 0) {
+      out.first_index = i;
+      out.first = (b & mantissa) ? "nan" : (b & sign) ? "-inf" : "inf";
+    }
+  }
+  return out;
+}
+}  // namespace
+
+NonFiniteCount count_non_finite(const torch::Tensor& t_in) {
+  if (!t_in.defined() || t_in.numel() == 0) return {};
+  const torch::Tensor t = t_in.is_contiguous() ? t_in : t_in.contiguous();
+  const int64_t n = t.numel();
+  switch (t.scalar_type()) {
+    case torch::kFloat32:
+      return count_by_bits<std::uint32_t>(static_cast<const std::uint32_t*>(t.data_ptr()), n,
+                                          0x7f800000u, 0x007fffffu, 0x80000000u);
+    case torch::kFloat64:
+      return count_by_bits<std::uint64_t>(static_cast<const std::uint64_t*>(t.data_ptr()), n,
+                                          0x7ff0000000000000ull, 0x000fffffffffffffull,
+                                          0x8000000000000000ull);
+    case torch::kFloat16:
+      return count_by_bits<std::uint16_t>(static_cast<const std::uint16_t*>(t.data_ptr()), n,
+                                          0x7c00, 0x03ff, 0x8000);
+    case torch::kBFloat16:
+      return count_by_bits<std::uint16_t>(static_cast<const std::uint16_t*>(t.data_ptr()), n,
+                                          0x7f80, 0x007f, 0x8000);
+    default:
+      return {};
+  }
+}
+
+void expect_finite(const std::string& file, const std::string& name, const torch::Tensor& t) {
+  const NonFiniteCount bad = count_non_finite(t);
+  if (bad.count == 0) return;
+  fail_tensor(file, name,
+              std::to_string(bad.count) + " non-finite value" + (bad.count == 1 ? "" : "s") +
+                  " (first: " + bad.first + " at flat index " + std::to_string(bad.first_index) +
+                  " of " + std::to_string(t.numel()) + "); the weights are corrupt");
 }
 
 SafetensorsSet SafetensorsSet::open(const std::vector<std::string>& paths) {

@@ -4,9 +4,9 @@
 // {"NAME": {"dtype": "F32", "shape": [..], "data_offsets": [begin, end]}, "__metadata__": {..}},
 // then the data buffer (offsets are relative to its start). Never pickles.
 //
-// Reading checks everything a broken or hostile file could get wrong (header length, JSON,
-// dtypes, shapes, offsets inside the buffer, contiguous and non-overlapping, size = numel x dtype
-// size) and throws socnav::InputError naming the file and the tensor. Tensors are zero-copy views
+// Reading checks everything a broken or hostile file could get wrong (header length, JSON, a
+// name written twice in the header (JSON parsers keep one silently), dtypes, shapes, offsets
+// inside the buffer, contiguous and non-overlapping, size = numel x dtype size) and throws socnav::InputError naming the file and the tensor. Tensors are zero-copy views
 // of a private (copy-on-write) mapping: writing to one never touches the file, and each tensor
 // keeps the mapping alive through its deleter, so it stays valid after the SafetensorsFile goes.
 // This header pulls in ATen; include it only from model/ sources that need tensors.
@@ -79,10 +79,23 @@ void save_safetensors(const std::string& path,
                       const std::map<std::string, std::string>& metadata = {});
 
 // Fetches NAME and checks its shape (-1 in `shape` matches any size) and, when given, its dtype.
-// Errors: "FILE: tensor NAME: expected shape [..], got [..]", "...: missing", "...: expected dtype".
+// Errors: "FILE: tensor NAME: expected shape [..], got [..]", "...: missing", "...: expected dtype",
+// and non-finite values (expect_finite).
 torch::Tensor expect_tensor(const SafetensorsFile& file, const std::string& name,
                             const std::vector<int64_t>& shape,
                             std::optional<torch::ScalarType> dtype = std::nullopt);
+
+// NaN and +-inf in a floating-point tensor (F32, F64, F16, BF16; other dtypes have none),
+// counted on the raw bits without allocating (a contiguous tensor is read in place).
+struct NonFiniteCount {
+  int64_t count = 0;
+  int64_t first_index = -1;  // flat index of the first one; -1 when none
+  std::string first;         // "nan", "inf" or "-inf"
+};
+NonFiniteCount count_non_finite(const torch::Tensor& t);
+// Weights that load and answer garbage without a word are refused: InputError
+// "FILE: tensor NAME: N non-finite values (first: nan at flat index I of M)".
+void expect_finite(const std::string& file, const std::string& name, const torch::Tensor& t);
 
 // Several files seen as one (a sharded checkpoint, or the parts of a TinyLLaVA folder): tensor
 // names must be unique across files. A file added with a prefix shows its tensors as

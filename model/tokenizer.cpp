@@ -43,14 +43,17 @@ size_t valid_sequence(const std::string& s, size_t i, size_t* consumed) {
   return static_cast<size_t>(n);
 }
 
-// A token name from tokenizer_config.json: "NAME", {"content": "NAME", ...} or null.
-std::string config_token(const nlohmann::json& config, const char* key) {
-  if (!config.contains(key) || config[key].is_null()) return "";
+// A token name from tokenizer_config.json: "NAME", {"content": "NAME", ...} or null. Anything
+// else (an id, a list) is refused rather than read as "no such token".
+std::string config_token(const nlohmann::json& config, const char* key, const fs::path& where) {
+  if (!config.is_object() || !config.contains(key) || config[key].is_null()) return "";
   const auto& v = config[key];
   if (v.is_string()) return v.get<std::string>();
   if (v.is_object() && v.contains("content") && v["content"].is_string())
     return v["content"].get<std::string>();
-  return "";
+  throw InputError(SourceLocation{where.string(), 0, 0},
+                   std::string(key) + ": expected a token string or {\"content\": TOKEN}, got " +
+                       v.dump());
 }
 
 int first_known(const Tokenizer& t, std::initializer_list<const char*> names) {
@@ -73,10 +76,13 @@ void resolve_special_ids(Tokenizer& t, const fs::path& file) {
     } catch (const nlohmann::json::parse_error& e) {
       throw InputError(SourceLocation{config_path.string(), 0, 0},
                        std::string("not valid JSON: ") + e.what());
+    } catch (const nlohmann::json::exception& e) {  // 406: a number out of range (1e400)
+      throw InputError(SourceLocation{config_path.string(), 0, 0},
+                       std::string("not valid JSON: ") + e.what());
     }
     for (auto [key, slot] : {std::pair<const char*, int*>{"eos_token", &t.eos_id},
                              {"bos_token", &t.bos_id}, {"pad_token", &t.pad_id}}) {
-      std::string name = config_token(config, key);
+      std::string name = config_token(config, key, config_path);
       if (name.empty()) continue;
       int id = t.token_id(name);
       if (id < 0)

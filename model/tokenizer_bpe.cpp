@@ -256,6 +256,9 @@ std::unique_ptr<BpeTokenizer> BpeTokenizer::from_json_text(const std::string& te
   } catch (const nlohmann::json::parse_error& e) {
     throw InputError(json_error_location(source, text, e.byte),
                      std::string("tokenizer file is not valid JSON: ") + e.what());
+  } catch (const nlohmann::json::exception& e) {  // 406: a number out of range (1e400)
+    throw InputError(SourceLocation{source, 0, 0},
+                     std::string("tokenizer file is not valid JSON: ") + e.what());
   }
   if (!j.is_object()) fail("expected a JSON object (a Hugging Face tokenizer.json)");
 

@@ -130,6 +130,7 @@ void Vlm::load_weights(const std::vector<WeightSource>& sources, const std::stri
       throw InputError({file.path(), 0, 0}, "tensor " + raw +
                                                 ": expected a floating-point dtype, got " +
                                                 std::string(c10::toString(t.scalar_type())));
+    expect_finite(file.path(), raw, t);  // NaN / inf weights answer garbage without a word
     // F32: use the mapped data in place; F16 / BF16: one conversion to F32.
     param.set_data(t.scalar_type() == at::kFloat ? t : t.to(at::kFloat));
   }
@@ -153,6 +154,14 @@ std::shared_ptr<Vlm> Vlm::load(const std::string& dir, const VlmLoadOptions& opt
   std::vector<WeightSource> sources;
   for (const auto& [path, prefix] : layout.weight_files())
     sources.push_back({SafetensorsFile::open(path), prefix});
+  // The config against the headers before a byte is allocated: a config whose sizes do not
+  // describe these tensors (or describe 50 GB of them) is refused here, not by the allocator.
+  std::vector<HeaderTensor> header;
+  for (const auto& source : sources)
+    for (const auto& raw : source.file->names())
+      header.push_back({source.file->path(), raw, source.prefix + raw, source.file->shape(raw),
+                        safetensors_dtype_name(source.file->dtype(raw))});
+  check_checkpoint_tensors(config, layout, header);
   auto vlm = std::make_shared<Vlm>(config);
   vlm->load_weights(sources, dir);
   if (options.apply_adapter && layout.adapter) {

@@ -90,12 +90,15 @@ class Vlm : public torch::nn::Module {
   // Random weights (normal 0.02, deterministic for a seed).
   explicit Vlm(const VlmConfig& config, std::uint64_t seed = 0);
   // A TinyLLaVA-style checkpoint folder (model/checkpoint.h finds its parts), in eval mode.
-  // Errors are InputError naming the file and tensor (missing, wrong shape, bad config).
+  // Errors are InputError naming the file and tensor (missing, wrong shape, bad config). The
+  // config is checked against the safetensors headers before anything is allocated
+  // (check_checkpoint_tensors: every tensor present with the implied shape, none unexpected);
+  // NaN / inf weights are refused by tensor name.
   static std::shared_ptr<Vlm> load(const std::string& dir, const VlmLoadOptions& options = {});
   // Loads weights into this model: a file's tensor NAME is the parameter prefix + NAME (merged
   // TinyLLaVA names, see model/checkpoint.h). Every parameter must be present with its exact
-  // shape; extra tensors (a tower's unused last layer, post-layernorm, pooling head) are
-  // ignored. `where` names the checkpoint for errors.
+  // shape and finite values; extra tensors are not looked at here (load() refuses those that
+  // are not ignorable_extra_tensor). `where` names the checkpoint for errors.
   struct WeightSource {
     std::shared_ptr<SafetensorsFile> file;
     std::string prefix;
