@@ -525,7 +525,7 @@ TEST(ServerHardeningSocket, HealthAnswersWhileChatsSlowAndIdleClientsHoldTheServ
   }
   std::vector<int> chats;
   const std::string request = post(chat("What should the robot do?", png_data_url(gray(16, 16))));
-  for (int i = 0; i < 12; ++i) {  // 1 or 2 taken by the workers, 8 queued, the rest refused
+  for (int i = 0; i < 12; ++i) {  // 8 queued, 0-2 taken by the workers, the rest refused
     chats.push_back(connect_to(port));
     send_all(chats.back(), request);
   }
@@ -562,10 +562,10 @@ TEST(ServerHardeningSocket, HealthAnswersWhileChatsSlowAndIdleClientsHoldTheServ
     if (r.status == 200) ++answered;
   }
   EXPECT_EQ(answered + refused, 12);
-  EXPECT_GE(answered, 9);
+  EXPECT_GE(answered, 8);
   for (int fd : chats) ::close(fd);
   for (int fd : fds) ::close(fd);
-  EXPECT_GE(server.requests_served(), 9);
+  EXPECT_GE(server.requests_served(), 8);
   server.stop();
 }
 
