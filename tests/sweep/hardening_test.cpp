@@ -6,6 +6,7 @@
 // before any work; a huge list index in a vary path is an InputError at FILE:LINE:COL.
 // The CLI cases run as real socnav processes, all at once, under a time limit.
 #include <gtest/gtest.h>
+#include <signal.h>
 #include <sqlite3.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -222,6 +223,59 @@ TEST(Hardening, HalfMadeDatabasesAreCreatedAgainByAFreshRunAndByResume) {
   const std::string stale = d.write("fresh/results.sqlite.creating-" + std::to_string(child), "");
   sim::run_sweep(suite, quick(d.path("fresh")));
   EXPECT_FALSE(fs::exists(stale));
+}
+
+// kill -9 at many moments of ResultsDb::create: results.sqlite is then absent or complete, never
+// half-made, and a --resume sweep completes every folder.
+TEST(Hardening, AKillDuringCreationLeavesNoHalfMadeDatabase) {
+  Dir d;
+  d.write("a.yaml", scenario_yaml("corridor"));
+  scenarios::Suite suite = scenarios::load_suite(d.write(
+      "s.yaml", "format: socnav/suite@1\nname: s\nscenarios: [a.yaml]\npolicies: [stop]\n"));
+  sim::SweepOptions o = quick("");
+  const std::map<std::string, std::string> meta = {
+      {"suite", "s"}, {"metrics_profile", o.metrics_profile}, {"max_time", std::to_string(2.0)},
+      {"planner", o.planner}, {"model", ""}, {"endpoint", ""}, {"api_model", ""}};
+  // Kill moments spread over 1.5x the time one creation takes here.
+  auto t0 = std::chrono::steady_clock::now();
+  sim::ResultsDb::create(d.path("timed.sqlite"), meta);
+  const double create_us =
+      std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
+  long absent = 0, complete = 0;
+  for (int k = 0; k < 12; ++k) {
+    const std::string dir = d.path("k" + std::to_string(k));
+    fs::create_directories(dir);
+    int ready[2];
+    ASSERT_EQ(pipe(ready), 0);
+    pid_t child = fork();
+    if (child == 0) {
+      close(ready[0]);
+      char c = 1;
+      if (write(ready[1], &c, 1) != 1) _exit(1);
+      sim::ResultsDb::create(dir + "/results.sqlite", meta);
+      _exit(0);
+    }
+    close(ready[1]);
+    char c = 0;
+    ASSERT_EQ(read(ready[0], &c, 1), 1);
+    close(ready[0]);
+    usleep(static_cast<useconds_t>(create_us * 1.5 * k / 11));
+    kill(child, SIGKILL);
+    waitpid(child, nullptr, 0);
+    const std::string db = dir + "/results.sqlite";
+    if (!fs::exists(db)) {
+      ++absent;
+    } else {
+      EXPECT_FALSE(sim::ResultsDb::half_made(db)) << dir;
+      EXPECT_NO_THROW(sim::read_results(dir)) << dir;
+      ++complete;
+    }
+    o.out_dir = dir;
+    o.resume = true;
+    EXPECT_EQ(sim::run_sweep(suite, o).ran, 1) << dir;
+  }
+  std::printf("kill during creation (%.1f ms): %ld without results.sqlite, %ld complete\n",
+              create_us / 1000, absent, complete);
 }
 
 TEST(Hardening, MergeRefusesShardsRunWithOtherSettings) {
