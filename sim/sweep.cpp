@@ -273,6 +273,7 @@ std::string map_json(const scenarios::Scenario& s) {
 }
 
 void prepare_output_folder(const std::string& dir) {
+  if (dir.empty()) throw std::invalid_argument("--out: expected a folder, got an empty path");
   std::error_code ec;
   if (fs::exists(dir, ec) && !fs::is_directory(dir, ec))
     throw InputError({dir, 0, 0}, "--out: exists and is not a folder");

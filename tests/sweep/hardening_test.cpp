@@ -167,12 +167,21 @@ TEST(Hardening, AnOutOfRangeListIndexInAVaryPathIsLocated) {
   EXPECT_NE(e.find("out of range"), std::string::npos) << e;
 }
 
-// Fills DIR/results.sqlite with what a killed creation can leave.
-void half_made(const std::string& dir, bool with_schema) {
+// Fills DIR/results.sqlite with what a killed creation can leave: 0 bytes (kind 0), two tables
+// and no rows (1), the whole schema with the meta rows gone (2).
+void half_made(const std::string& dir, int kind) {
   fs::create_directories(dir);
   const std::string db_path = dir + "/results.sqlite";
+  if (kind == 2) {
+    sim::ResultsDb::create(db_path, {{"suite", "s"}});
+    sqlite3* db = nullptr;
+    ASSERT_EQ(sqlite3_open(db_path.c_str(), &db), SQLITE_OK);
+    ASSERT_EQ(sqlite3_exec(db, "DELETE FROM meta", nullptr, nullptr, nullptr), SQLITE_OK);
+    sqlite3_close(db);
+    return;
+  }
   std::ofstream(db_path).close();  // 0 bytes
-  if (!with_schema) return;
+  if (kind == 0) return;
   sqlite3* db = nullptr;
   ASSERT_EQ(sqlite3_open(db_path.c_str(), &db), SQLITE_OK);
   ASSERT_EQ(sqlite3_exec(db,
@@ -189,13 +198,12 @@ TEST(Hardening, HalfMadeDatabasesAreCreatedAgainByAFreshRunAndByResume) {
   std::string p = d.write("s.yaml", "format: socnav/suite@1\nname: s\nscenarios: [a.yaml]\n"
                                     "seeds: 2\npolicies: [stop]\n");
   scenarios::Suite suite = scenarios::load_suite(p);
-  for (bool with_schema : {false, true}) {
+  for (int kind : {0, 1, 2}) {
     for (bool resume : {false, true}) {
-      SCOPED_TRACE(std::string(with_schema ? "schema without meta" : "0 bytes") +
-                   (resume ? ", --resume" : ", fresh"));
-      const std::string out = d.path(std::string("out_") + (with_schema ? "s" : "z") +
-                                     (resume ? "r" : "f"));
-      half_made(out, with_schema);
+      SCOPED_TRACE("half-made kind " + std::to_string(kind) + (resume ? ", --resume" : ", fresh"));
+      const std::string out =
+          d.path("out_" + std::to_string(kind) + (resume ? "r" : "f"));
+      half_made(out, kind);
       EXPECT_TRUE(sim::ResultsDb::half_made(out + "/results.sqlite"));
       sim::SweepOptions o = quick(out);
       o.resume = resume;
@@ -210,9 +218,9 @@ TEST(Hardening, HalfMadeDatabasesAreCreatedAgainByAFreshRunAndByResume) {
     }
   }
   // A complete database is never taken for a half-made one, nor is a file that is not SQLite.
-  const std::string full = d.path("out_zf/results.sqlite");
+  const std::string full = d.path("out_0f/results.sqlite");
   EXPECT_FALSE(sim::ResultsDb::half_made(full));
-  EXPECT_THROW(sim::run_sweep(suite, quick(d.path("out_zf"))), InputError);
+  EXPECT_THROW(sim::run_sweep(suite, quick(d.path("out_0f"))), InputError);
   d.write("junk/results.sqlite", "not a database at all, but some bytes of text\n");
   EXPECT_FALSE(sim::ResultsDb::half_made(d.path("junk/results.sqlite")));
   EXPECT_THROW(sim::run_sweep(suite, quick(d.path("junk"))), InputError);
