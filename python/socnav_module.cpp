@@ -23,6 +23,7 @@
 #include "scenarios/library.h"
 #include "scenarios/suite.h"
 #include "sim/cli/frame_renderer.h"
+#include "sim/core/input_error.h"
 #include "sim/episode.h"
 #include "sim/episode_output.h"
 #include "sim/results_db.h"
@@ -961,6 +962,8 @@ PYBIND11_MODULE(_socnav, m) {
   py::register_exception_translator([](std::exception_ptr p) {
     try {
       if (p) std::rethrow_exception(p);
+    } catch (const InputError& e) {
+      PyErr_SetString(PyExc_ValueError, e.what());
     } catch (const std::invalid_argument& e) {
       PyErr_SetString(PyExc_ValueError, e.what());
     } catch (const std::logic_error& e) {
