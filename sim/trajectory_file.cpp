@@ -318,12 +318,39 @@ EpisodeFacts episode_facts_from_json(const std::string& text, const std::string&
       f.events->push_back(ev);
     }
   }
+  if (j.contains("decisions")) {
+    if (!j["decisions"].is_array()) fail("decisions", "an array");
+    for (const auto& d : j["decisions"]) {
+      if (!d.is_object() || !d.contains("t")) fail("decisions[]", "objects with t");
+      DecisionRecord rec;
+      rec.t = number(d["t"], "decisions[].t");
+      if (d.contains("age")) rec.age = number(d["age"], "decisions[].age");
+      for (auto [key, field] : {std::pair{"text", &rec.text}, std::pair{"action", &rec.action},
+                                std::pair{"status", &rec.status},
+                                std::pair{"plan_status", &rec.plan_status}}) {
+        if (!d.contains(key)) continue;
+        if (!d[key].is_string()) fail(std::string("decisions[].") + key, "a string");
+        *field = d[key].get<std::string>();
+      }
+      f.decisions.push_back(std::move(rec));
+    }
+  }
   return f;
 }
 
 }  // namespace socnav::sim
 
 namespace socnav::sim {
+
+void apply_facts(EpisodeLog& log, const EpisodeFacts& facts) {
+  log.decisions = facts.decisions;
+  if (facts.events) {
+    log.events = *facts.events;
+    log.outcome = facts.outcome;
+  } else {
+    derive_events(log, facts.info);
+  }
+}
 
 void derive_events(EpisodeLog& log, const eval::EpisodeInfo& info) {
   std::vector<bool> touching;

@@ -25,7 +25,12 @@ struct EpisodeFacts {
   // The recorded contact / goal events and outcome, when episode.json has them.
   std::optional<std::vector<Event>> events;
   Outcome outcome = Outcome::kRunning;
+  std::vector<DecisionRecord> decisions;  // t, age, text, action, status, plan_status
 };
+
+// Moves what the facts recorded (events, outcome, decisions) into a log read from a trajectory;
+// without recorded events, derives them (derive_events).
+void apply_facts(EpisodeLog& log, const EpisodeFacts& facts);
 
 // From episode.json text (robot, time_limit, walls, events, outcome). Throws InputError naming
 // the key.

@@ -98,12 +98,7 @@ int run(const ScoreArgs& a) {
       sim::parse_trajectory_csv(sim::read_outside_file(a.trajectory), a.trajectory);
   scenarios::Scenario scenario;  // owns the map when the facts come from a scenario
   sim::EpisodeFacts facts = episode_facts(a, scenario);
-  if (facts.events) {
-    log.events = *facts.events;
-    log.outcome = facts.outcome;
-  } else {
-    sim::derive_events(log, facts.info);
-  }
+  sim::apply_facts(log, facts);
   std::vector<Scored> scored;
   for (const auto& p : profiles) scored.push_back({p, eval::compute_metrics(log, facts.info, p)});
   if (a.format == "json") {

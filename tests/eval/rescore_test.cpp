@@ -38,8 +38,7 @@ TEST(Rescore, SocnavFilesGiveTheRunsMetricsExactlyUnderEveryProfile) {
     sim::EpisodeLog log = sim::parse_trajectory_csv(sim::trajectory_csv(result.log), "t.csv");
     sim::EpisodeFacts facts = sim::episode_facts_from_json(json, "episode.json");
     ASSERT_TRUE(facts.events.has_value());
-    log.events = *facts.events;
-    log.outcome = facts.outcome;
+    sim::apply_facts(log, facts);
     EXPECT_EQ(log.steps.size(), result.log.steps.size());
     for (const auto& profile : eval::metric_profile_names()) {
       eval::MetricValues want = eval::compute_metrics(result.log, sim::episode_info(s), profile);
