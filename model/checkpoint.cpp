@@ -213,7 +213,8 @@ bool starts_with(const std::string& s, const std::string& prefix) {
   return s.compare(0, prefix.size(), prefix) == 0;
 }
 bool ends_with(const std::string& s, const std::string& suffix) {
-  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+  return s.size() >= suffix.size() &&
+         s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
 }
 
 // N of "PREFIXN.rest" (a layer index), or -1 when `name` is not under PREFIX with a number.
@@ -358,8 +359,8 @@ std::vector<ExpectedTensor> expected_tensors(const VlmConfig& c) {
     add(C + "bias", {pc.out_features});
   } else if (pc.type != "identity") {
     for (int i = 0; i < pc.mlp_depth(); ++i)
-      linear(C + std::to_string(2 * i), i == 0 ? pc.in_features : pc.out_features,
-             pc.out_features, true);
+      linear(C + std::to_string(2 * i), i == 0 ? pc.in_features : pc.out_features, pc.out_features,
+             true);
   }
   return out;
 }
@@ -401,11 +402,10 @@ void check_checkpoint_tensors(const VlmConfig& config, const CheckpointLayout& l
     const HeaderTensor& t = *it->second;
     if (t.shape != e.shape)
       fail(t.file, "tensor " + t.stored_name + ": expected shape " + shape_text(e.shape) +
-                       ", got " + shape_text(t.shape) + " (the shape " + config_path +
-                       " implies)");
+                       ", got " + shape_text(t.shape) + " (the shape " + config_path + " implies)");
     if (t.dtype != "F32" && t.dtype != "F16" && t.dtype != "BF16" && t.dtype != "F64")
-      fail(t.file, "tensor " + t.stored_name + ": expected a floating-point dtype (F32, F16, BF16, "
-                   "F64), got " + t.dtype);
+      fail(t.file, "tensor " + t.stored_name +
+                       ": expected a floating-point dtype (F32, F16, BF16, F64), got " + t.dtype);
   }
   for (const auto& t : header) {
     if (expected_names.count(t.name) || ignorable_extra_tensor(config, t.name)) continue;

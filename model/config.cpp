@@ -5,8 +5,8 @@
 #include <cstdint>
 #include <cstdlib>
 #include <limits>
-#include <tuple>
 #include <nlohmann/json.hpp>
+#include <tuple>
 
 #include "sim/core/input_error.h"
 
@@ -28,8 +28,8 @@ int64_t get_int(const json& j, const char* key, int64_t fallback, const std::str
   const std::string range = lo == 1 ? "> 0 and <= " + std::to_string(hi)
                                     : "in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
   if (!it->is_number_integer())
-    fail(where, std::string("key \"") + key + "\": expected an integer " + range + ", got " +
-                    it->dump());
+    fail(where,
+         std::string("key \"") + key + "\": expected an integer " + range + ", got " + it->dump());
   const bool in_range =
       it->is_number_unsigned()
           ? it->get<std::uint64_t>() <= static_cast<std::uint64_t>(std::max<int64_t>(hi, 0)) &&
@@ -61,7 +61,8 @@ T get(const json& j, const char* key, T fallback, const std::string& where) {
     } else if constexpr (std::is_floating_point_v<T>) {
       if (!it->is_number()) throw std::invalid_argument("");
       if (!std::isfinite(it->get<double>()))
-        fail(where, std::string("key \"") + key + "\": expected a finite number, got " + it->dump());
+        fail(where,
+             std::string("key \"") + key + "\": expected a finite number, got " + it->dump());
     } else {
       if (!it->is_string()) throw std::invalid_argument("");
     }
@@ -83,7 +84,8 @@ int get_token_id(const json& j, const char* key, int fallback, const std::string
   auto it = j.find(key);
   if (it == j.end() || it->is_null()) return fallback;
   const int64_t kMaxId = std::numeric_limits<int>::max();
-  if (it->is_number_integer()) return static_cast<int>(get_int(j, key, fallback, where, -1, kMaxId));
+  if (it->is_number_integer())
+    return static_cast<int>(get_int(j, key, fallback, where, -1, kMaxId));
   if (it->is_array() && !it->empty()) {
     json first = json::object();
     for (const auto& id : *it) {
@@ -101,13 +103,12 @@ int get_token_id(const json& j, const char* key, int fallback, const std::string
 void check_token_id(const json& j, const char* key, int vocab_size, const std::string& where) {
   auto it = j.find(key);
   if (it == j.end() || it->is_null()) return;
-  std::vector<json> ids = it->is_array() ? std::vector<json>(it->begin(), it->end())
-                                         : std::vector<json>{*it};
+  std::vector<json> ids =
+      it->is_array() ? std::vector<json>(it->begin(), it->end()) : std::vector<json>{*it};
   for (const auto& id : ids)
     if (id.is_number_integer() && id.get<int64_t>() >= vocab_size)
       fail(where, std::string("key \"") + key + "\": token id " + id.dump() +
-                      " is outside the vocabulary (vocab_size " + std::to_string(vocab_size) +
-                      ")");
+                      " is outside the vocabulary (vocab_size " + std::to_string(vocab_size) + ")");
 }
 
 // Upper bounds on config sizes: far above any released model, far below what overflows an int

@@ -103,7 +103,8 @@ struct LmConfig {
 };
 
 // model_type phi, llama, stablelm (or the older stablelm_epoch). Unsupported features (rope
-// scaling on any of them, qk layernorm) are refused with a clear error rather than silently ignored.
+// scaling on any of them, qk layernorm) are refused with a clear error rather than silently
+// ignored.
 LmConfig parse_lm_config(const nlohmann::json& j, const std::string& where);
 nlohmann::json to_json(const LmConfig& c);
 

@@ -151,8 +151,8 @@ std::shared_ptr<SafetensorsFile> SafetensorsFile::open(const std::string& path) 
     return true;
   };
   try {
-    header = nlohmann::ordered_json::parse(header_begin, header_begin + header_len,
-                                           refuse_duplicates);
+    header =
+        nlohmann::ordered_json::parse(header_begin, header_begin + header_len, refuse_duplicates);
   } catch (const nlohmann::json::exception& e) {  // parse errors and 406 (1e400)
     fail(path, std::string("header is not valid JSON: ") + e.what());
   }
@@ -367,8 +367,7 @@ torch::Tensor expect_tensor(const SafetensorsFile& file, const std::string& name
 namespace {
 // Counts the values whose exponent bits are all ones (NaN: mantissa non-zero, else +-inf).
 template <typename Bits>
-NonFiniteCount count_by_bits(const Bits* data, int64_t n, Bits exponent, Bits mantissa,
-                             Bits sign) {
+NonFiniteCount count_by_bits(const Bits* data, int64_t n, Bits exponent, Bits mantissa, Bits sign) {
   NonFiniteCount out;
   for (int64_t i = 0; i < n; ++i) {
     const Bits b = data[i];

@@ -6,7 +6,8 @@
 //
 // Reading checks everything a broken or hostile file could get wrong (header length, JSON, a
 // name written twice in the header (JSON parsers keep one silently), dtypes, shapes, offsets
-// inside the buffer, contiguous and non-overlapping, size = numel x dtype size) and throws socnav::InputError naming the file and the tensor. Tensors are zero-copy views
+// inside the buffer, contiguous and non-overlapping, size = numel x dtype size) and throws
+// socnav::InputError naming the file and the tensor. Tensors are zero-copy views
 // of a private (copy-on-write) mapping: writing to one never touches the file, and each tensor
 // keeps the mapping alive through its deleter, so it stays valid after the SafetensorsFile goes.
 // This header pulls in ATen; include it only from model/ sources that need tensors.
@@ -79,8 +80,8 @@ void save_safetensors(const std::string& path,
                       const std::map<std::string, std::string>& metadata = {});
 
 // Fetches NAME and checks its shape (-1 in `shape` matches any size) and, when given, its dtype.
-// Errors: "FILE: tensor NAME: expected shape [..], got [..]", "...: missing", "...: expected dtype",
-// and non-finite values (expect_finite).
+// Errors: "FILE: tensor NAME: expected shape [..], got [..]", "...: missing", "...: expected
+// dtype", and non-finite values (expect_finite).
 torch::Tensor expect_tensor(const SafetensorsFile& file, const std::string& name,
                             const std::vector<int64_t>& shape,
                             std::optional<torch::ScalarType> dtype = std::nullopt);

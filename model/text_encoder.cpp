@@ -35,6 +35,13 @@ struct EncoderConfig {
 int json_int(const nlohmann::json& j, const char* key, int fallback, const std::string& where) {
   if (!j.contains(key)) return fallback;
   if (!j[key].is_number_integer()) throw InputError({where, 0, 0}, std::string("key '") + key + "': expected an integer");
+  // Range-checked in 64 bits: 2^32 + 128 must not be narrowed to 128.
+  const bool fits = j[key].is_number_unsigned() ? j[key].get<std::uint64_t>() <= (1u << 24)
+                                                : j[key].get<std::int64_t>() >= -1 &&
+                                                      j[key].get<std::int64_t>() <= (1 << 24);
+  if (!fits)
+    throw InputError({where, 0, 0}, std::string("key '") + key + "': expected an integer in [-1, " +
+                                        std::to_string(1 << 24) + "], got " + j[key].dump());
   return j[key].get<int>();
 }
 

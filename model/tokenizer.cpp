@@ -51,9 +51,9 @@ std::string config_token(const nlohmann::json& config, const char* key, const fs
   if (v.is_string()) return v.get<std::string>();
   if (v.is_object() && v.contains("content") && v["content"].is_string())
     return v["content"].get<std::string>();
-  throw InputError(SourceLocation{where.string(), 0, 0},
-                   std::string(key) + ": expected a token string or {\"content\": TOKEN}, got " +
-                       v.dump());
+  throw InputError(
+      SourceLocation{where.string(), 0, 0},
+      std::string(key) + ": expected a token string or {\"content\": TOKEN}, got " + v.dump());
 }
 
 int first_known(const Tokenizer& t, std::initializer_list<const char*> names) {

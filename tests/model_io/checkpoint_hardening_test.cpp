@@ -44,8 +44,8 @@ class CheckpointHardening : public ScratchDirTest {
   fs::path embedded_copy(const std::string& name = "model") {
     const fs::path dst = root_ / name;
     fs::create_directories(dst);
-    for (const char* f : {"config.json", "model.safetensors", "tokenizer.json",
-                          "tokenizer_config.json"})
+    for (const char* f :
+         {"config.json", "model.safetensors", "tokenizer.json", "tokenizer_config.json"})
       fs::copy_file(fs::path(default_model_dir()) / f, dst / f);
     return dst;
   }
@@ -120,7 +120,8 @@ TEST_F(CheckpointHardening, ExpectedTensorsAreExactlyTheModelsParameters) {
       c.lm = lm_preset(lm);
       c.vision = vision_preset(vision);
       c.processor = default_processor(c.vision);
-      if (c.vision.arch == VisionArch::kDinov2) c.processor.crop_height = c.processor.crop_width = 32;
+      if (c.vision.arch == VisionArch::kDinov2)
+        c.processor.crop_height = c.processor.crop_width = 32;
       c.projector = parse_projector_type("mlp3x_gelu", c.vision.hidden_size, c.lm.hidden_size, "t");
       configs.push_back(c);
     }
@@ -217,9 +218,9 @@ TEST_F(CheckpointHardening, LayerCountsMustMatchTheWeights) {
     j["vision_config"]["num_hidden_layers"] = 3;
   });
   e = load_error(dir);
-  EXPECT_EQ(e.rfind(weights + ": tensor vision_tower._vision_tower.vision_model.encoder.layers.3.",
-                    0),
-            0u)
+  EXPECT_EQ(
+      e.rfind(weights + ": tensor vision_tower._vision_tower.vision_model.encoder.layers.3.", 0),
+      0u)
       << e;
   EXPECT_HAS(e, "unexpected");
   edit_config(dir, [](json& j) {
@@ -230,16 +231,22 @@ TEST_F(CheckpointHardening, LayerCountsMustMatchTheWeights) {
 
   // A tensor no config describes, and a missing one, by name.
   edit_config(dir, [](json& j) { j["vision_feature_layer"] = -1; });
-  edit_weights(dir, [](auto& t) { t.emplace_back("language_model.model.extra.weight", torch::ones({2})); });
+  edit_weights(
+      dir, [](auto& t) { t.emplace_back("language_model.model.extra.weight", torch::ones({2})); });
   EXPECT_HAS(load_error(dir), weights + ": tensor language_model.model.extra.weight: unexpected");
-  edit_weights(dir, [](auto& t) { t.pop_back(); t.erase(t.begin()); });
+  edit_weights(dir, [](auto& t) {
+    t.pop_back();
+    t.erase(t.begin());
+  });
   EXPECT_HAS(load_error(dir), ": missing (expected shape");
 }
 
 // docs/model.md says rope scaling is refused; on phi it was ignored.
 TEST_F(CheckpointHardening, RopeScalingIsRefusedOnEveryArchitecture) {
   const fs::path dir = embedded_copy();
-  edit_config(dir, [](json& j) { j["text_config"]["rope_scaling"] = {{"type", "linear"}, {"factor", 2.0}}; });
+  edit_config(dir, [](json& j) {
+    j["text_config"]["rope_scaling"] = {{"type", "linear"}, {"factor", 2.0}};
+  });
   const std::string e = load_error(dir);
   EXPECT_EQ(e.rfind((dir / "config.json").string(), 0), 0u) << e;
   EXPECT_HAS(e, "key \"rope_scaling\": not supported (phi)");
@@ -300,16 +307,15 @@ TEST_F(CheckpointHardening, OutOfVocabularyEosIsRefused) {
 
 // JSON parsers keep the last of two equal keys: a tensor written twice loaded the wrong bytes.
 TEST_F(CheckpointHardening, DuplicateTensorNamesInAHeaderAreRefused) {
-  const std::string two = write_raw_file(
-      "dup.safetensors",
-      R"({"a":{"dtype":"F32","shape":[1],"data_offsets":[0,4]},)"
-      R"("a":{"dtype":"F32","shape":[1],"data_offsets":[4,8]}})",
-      8);
+  const std::string two = write_raw_file("dup.safetensors",
+                                         R"({"a":{"dtype":"F32","shape":[1],"data_offsets":[0,4]},)"
+                                         R"("a":{"dtype":"F32","shape":[1],"data_offsets":[4,8]}})",
+                                         8);
   expect_input_error([&] { SafetensorsFile::open(two); },
                      {two + ": tensor a: appears twice in the header"});
-  const std::string inner = write_raw_file(
-      "dup_key.safetensors",
-      R"({"w":{"dtype":"F32","shape":[2],"shape":[1],"data_offsets":[0,4]}})", 4);
+  const std::string inner =
+      write_raw_file("dup_key.safetensors",
+                     R"({"w":{"dtype":"F32","shape":[2],"shape":[1],"data_offsets":[0,4]}})", 4);
   expect_input_error([&] { SafetensorsFile::open(inner); },
                      {inner + ": tensor w: key 'shape' appears twice in its header entry"});
 
@@ -347,16 +353,18 @@ TEST_F(CheckpointHardening, NonFiniteWeightsAreReportedByTensorName) {
     Vlm vlm(vlm_preset("tiny"), 3);
     {
       at::NoGradGuard g;
-      vlm.named_parameters()["vision_tower._vision_tower.vision_model.embeddings.patch_embedding.bias"]
-          .view(-1)[5] = -INFINITY;
+      vlm.named_parameters()
+          ["vision_tower._vision_tower.vision_model.embeddings.patch_embedding.bias"]
+              .view(-1)[5] = -INFINITY;
     }
     const fs::path out = root_ / ("half" + std::to_string(static_cast<int>(dtype)));
     VlmSaveOptions save;
     save.dtype = dtype;
     vlm.save_checkpoint(out.string(), save);
-    EXPECT_HAS(load_error(out), "tensor vision_tower._vision_tower.vision_model.embeddings."
-                                "patch_embedding.bias: 1 non-finite value (first: -inf at flat "
-                                "index 5 of 32)");
+    EXPECT_HAS(load_error(out),
+               "tensor vision_tower._vision_tower.vision_model.embeddings."
+               "patch_embedding.bias: 1 non-finite value (first: -inf at flat "
+               "index 5 of 32)");
   }
 
   // expect_tensor (LoRA adapters, the text encoder) checks the same.
@@ -384,8 +392,7 @@ TEST_F(CheckpointHardening, HugeConfigsAreRefusedBeforeAllocation) {
          j["text_config"]["intermediate_size"] = 1 << 20;
        },
        "language_model.model.embed_tokens.weight: expected shape [768, 1048576], got [768, 128]"},
-      {"vocab",
-       [](json& j) { j["vocab_size"] = j["text_config"]["vocab_size"] = 16000000; },
+      {"vocab", [](json& j) { j["vocab_size"] = j["text_config"]["vocab_size"] = 16000000; },
        "language_model.model.embed_tokens.weight: expected shape [16000000, 128], got [768, 128]"},
   };
   for (const auto& c : cases) {
@@ -453,7 +460,9 @@ TEST_F(CheckpointHardening, TheCliAnswersEachLieWithExitTwoAndOneLine) {
        "config.json", "hidden_size"},
       {"layers", config_edit([](json& j) { j["text_config"]["num_hidden_layers"] = 1; }),
        "model.safetensors", "tensor language_model.model.layers.1."},
-      {"rope", config_edit([](json& j) { j["text_config"]["rope_scaling"] = {{"factor", 2}}; }),
+      {"rope", config_edit([](json& j) {
+         j["text_config"]["rope_scaling"] = {{"factor", 2}};
+       }),
        "config.json", "rope_scaling"},
       {"eos", config_edit([](json& j) { j["text_config"]["eos_token_id"] = 768; }), "config.json",
        "eos_token_id"},
@@ -476,7 +485,8 @@ TEST_F(CheckpointHardening, TheCliAnswersEachLieWithExitTwoAndOneLine) {
          edit_weights(dir, [](auto& tensors) { tensors[3].second.view(-1)[0] = NAN; });
        },
        "model.safetensors", "non-finite"},
-      {"huge", config_edit([](json& j) { j["vocab_size"] = j["text_config"]["vocab_size"] = 16000000; }),
+      {"huge",
+       config_edit([](json& j) { j["vocab_size"] = j["text_config"]["vocab_size"] = 16000000; }),
        "model.safetensors", "tensor language_model.model.embed_tokens.weight: expected shape"},
   };
   for (const auto& c : cases) {
@@ -497,7 +507,8 @@ TEST_F(CheckpointHardening, TheCliAnswersEachLieWithExitTwoAndOneLine) {
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 2) << c.name << ": " << out;
     EXPECT_EQ(out.find('\n'), out.size() - 1) << c.name << ": not one line: " << out;
-    EXPECT_EQ(out.rfind("socnav: error: " + (dir / c.file).string(), 0), 0u) << c.name << ": " << out;
+    EXPECT_EQ(out.rfind("socnav: error: " + (dir / c.file).string(), 0), 0u)
+        << c.name << ": " << out;
     EXPECT_HAS(out, c.text);
     EXPECT_LT(seconds, 15.0) << c.name;
   }
