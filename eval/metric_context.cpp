@@ -34,9 +34,51 @@ bool robot_at_fault(const sim::Vec2& robot_p, const sim::Vec2& robot_v, const si
   return robot_v.dot(n) >= -person_v.dot(n);
 }
 
+namespace {
+
+double resolved_goal_radius(const EpisodeInfo& info, const MetricParams& params) {
+  if (params.goal_radius < 0) return info.goal_radius;
+  if (params.goal_radius == 0) return info.robot_radius;
+  return params.goal_radius;
+}
+
+// SocNavBench (agents/agent_base.py enforce_termination_conditions): the robot's trajectory is
+// clipped at the first step of success (within goal_margin) or obstacle collision and the
+// simulation loop ends there; the steps, events and decisions after it are dropped.
+sim::EpisodeLog cut_at_termination(const sim::EpisodeLog& log, const EpisodeInfo& info,
+                                   const MetricParams& params) {
+  if (!params.end_at_termination) return {};
+  const double r = resolved_goal_radius(info, params);
+  size_t end = log.steps.size();
+  for (size_t i = 0; i < log.steps.size() && end == log.steps.size(); ++i) {
+    const double t = log.steps[i].t;
+    if ((log.steps[i].robot.pose.position() - info.goal).norm() <= r && t <= info.time_limit + 1e-9)
+      end = i + 1;
+    for (const auto& e : log.events)
+      if (e.kind == sim::EventKind::kCollisionWall && std::abs(e.t - t) < 1e-9) end = i + 1;
+  }
+  sim::EpisodeLog cut;
+  cut.dt = log.dt;
+  cut.outcome = log.outcome;
+  cut.attributes = log.attributes;
+  cut.steps.assign(log.steps.begin(), log.steps.begin() + static_cast<std::ptrdiff_t>(end));
+  const double t_end = end > 0 ? log.steps[end - 1].t : 0;
+  for (const auto& e : log.events)
+    if (e.t <= t_end + 1e-9) cut.events.push_back(e);
+  for (const auto& d : log.decisions)
+    if (d.t <= t_end + 1e-9) cut.decisions.push_back(d);
+  return cut;
+}
+
+}  // namespace
+
 MetricContext::MetricContext(const sim::EpisodeLog& log_in, const EpisodeInfo& info_in,
                              const MetricParams& params_in)
-    : log(log_in), info(info_in), params(params_in), dt(log_in.dt) {
+    : cut_(cut_at_termination(log_in, info_in, params_in)),
+      log(params_in.end_at_termination ? cut_ : log_in),
+      info(info_in),
+      params(params_in),
+      dt(log_in.dt) {
   if (info.map) colliders = info.map->collision_segments();
   robot.reserve(log.steps.size() + 1);
   RobotSample start;
@@ -101,11 +143,7 @@ double MetricContext::surface_distance(size_t step, size_t k) const {
   return centre_distance(step, k) - info.robot_radius - person_radius(k);
 }
 
-double MetricContext::goal_radius() const {
-  if (params.goal_radius < 0) return info.goal_radius;
-  if (params.goal_radius == 0) return info.robot_radius;
-  return params.goal_radius;
-}
+double MetricContext::goal_radius() const { return resolved_goal_radius(info, params); }
 
 void MetricContext::find_collisions() {
   const bool geometric = std::isfinite(params.collision_distance);

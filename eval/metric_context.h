@@ -35,10 +35,16 @@ struct Collision {
 };
 
 class MetricContext {
+  // The log cut at the termination step when params.end_at_termination (else empty); declared
+  // first so that `log` can refer to it.
+  sim::EpisodeLog cut_;
+
  public:
   MetricContext(const sim::EpisodeLog& log, const EpisodeInfo& info, const MetricParams& params);
+  MetricContext(const MetricContext&) = delete;  // `log` may refer to cut_
+  MetricContext& operator=(const MetricContext&) = delete;
 
-  const sim::EpisodeLog& log;
+  const sim::EpisodeLog& log;  // the episode's log, or cut_ (params.end_at_termination)
   const EpisodeInfo& info;
   const MetricParams& params;
   double dt;

@@ -58,6 +58,10 @@ struct MetricParams {
   bool person_collision_ends_episode = true;  // false: a person collision does not stop a
                                     // later arrival from counting as success (SocNavBench
                                     // keep_episode_running); wall collisions always do
+  bool end_at_termination = false;  // the robot's record ends at the first step within
+                                    // goal_radius (within the time limit) or with a wall
+                                    // contact: SocNavBench's robot stops acting there, while
+                                    // socnav's episode may go on to a smaller scenario radius
   double stall_speed = 0.05;        // m/s (robot_sf)
   double stall_angular_speed = std::numeric_limits<double>::infinity();  // rad/s
   double progress_window = 5;       // s (robot_sf failure to progress)

@@ -85,6 +85,7 @@ MetricProfile socnavbench_profile() {
   p.params.cooldown_per_person = true;
   p.params.recount_contact = true;
   p.params.person_collision_ends_episode = false;  // keep_episode_running = True
+  p.params.end_at_termination = true;  // the robot stops at success / obstacle collision
   p.outputs = {
       {"success", "success"},
       {"termination_cause_pedestrian_collision", "socnavbench.termination_pedestrian_collision"},

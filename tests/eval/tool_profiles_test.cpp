@@ -140,6 +140,36 @@ TEST(SocNavBenchProfile, ArrivalAfterAPedestrianCollisionIsASuccess) {
   EXPECT_EQ(m(b.metrics("crowdnav"), "success"), 0);
 }
 
+TEST(SocNavBenchProfile, TheRecordEndsAtTheFirstStepWithinTheGoalMargin) {
+  // Scenario goal radius 0.1 m: socnav's episode goes on past x = 1.75 (0.25 m < 0.3 m from
+  // the goal at 1.5 s), where SocNavBench's robot stops. Its record: x = 0, 0.5, 1.0, 1.75;
+  // displacement velocities 1, 1, 1.5 m/s. The contact at 2.0 s is after the end.
+  LogBuilder b(0.5);
+  b.robot(0.5).robot(1.0).robot(1.75).robot(2.0).robot(2.05);
+  b.person_path([](size_t) { return Vec2(3, 3); });
+  b.info.goal = {2, 0};
+  b.info.goal_radius = 0.1;
+  b.info.time_limit = 10;
+  b.contact(2.0, 0);
+  MetricValues s = b.metrics("socnavbench");
+  EXPECT_EQ(m(s, "success"), 1);
+  EXPECT_NEAR(m(s, "total_sim_time_taken"), 1.5, 1e-12);
+  EXPECT_NEAR(m(s, "path_length"), 1.75, 1e-12);
+  EXPECT_NEAR(m(s, "robot_speed_avg"), 3.5 / 3, 1e-12);
+  EXPECT_NEAR(m(s, "robot_motion_energy"), 1 + 1 + 2.25, 1e-12);
+  EXPECT_NEAR(m(s, "goal_traversal_ratio"), 0.25 / 2, 1e-12);
+  EXPECT_EQ(m(s, "pedestrian_collisions"), 0);
+  EXPECT_NEAR(m(b.metrics("socnav"), "path_length"), 2.05, 1e-12);  // socnav: the whole log
+  // A wall contact at 1.0 s (an episode that does not stop on collision) ends it there.
+  b.event(1.0, sim::EventKind::kCollisionWall, -1, true);
+  s = b.metrics("socnavbench");
+  EXPECT_EQ(m(s, "success"), 0);
+  EXPECT_EQ(m(s, "termination_cause_obstacle_collision"), 1);
+  EXPECT_EQ(m(s, "obstacle_collisions"), 1);
+  EXPECT_NEAR(m(s, "total_sim_time_taken"), 1.0, 1e-12);
+  EXPECT_NEAR(m(s, "path_length"), 1.0, 1e-12);
+}
+
 TEST(SocNavBenchProfile, TimeToCollisionFromFiniteDifferences) {
   // Robot x = 0.5, 1.0, 1.25 (displacement velocities 1, 1, 0.5 m/s); person x = 4, 3.5, 3
   // (-1 m/s by differences, logged velocity 0, which SocNavBench never reads).
