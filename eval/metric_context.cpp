@@ -145,10 +145,32 @@ double MetricContext::surface_distance(size_t step, size_t k) const {
 
 double MetricContext::goal_radius() const { return resolved_goal_radius(info, params); }
 
+namespace {
+struct Contact {
+  bool in = false;
+  bool robot_at_fault = false;
+};
+}  // namespace
+
 void MetricContext::find_collisions() {
   const bool geometric = std::isfinite(params.collision_distance);
   // Contact events by log step (the simulator stamps events with the step's end time).
   std::map<double, std::vector<const sim::Event*>> events_at;
+  // Person k touches the robot at log step i: a contact event there, or d_s below the profile's
+  // collision distance; fault from the event, else by the simulator's rule.
+  auto contact = [&](size_t i, size_t k, decltype(events_at)::const_iterator found) {
+    const sim::PersonState& p = log.steps[i].people[k];
+    const sim::Event* event = nullptr;
+    if (found != events_at.end())
+      for (const auto* e : found->second)
+        if (e->other == static_cast<int>(k)) event = e;
+    Contact c;
+    c.in = event != nullptr || (p.active && surface_distance(i, k) < params.collision_distance);
+    c.robot_at_fault = event ? event->robot_at_fault
+                             : robot_at_fault(robot[i + 1].p, robot[i + 1].velocity(),
+                                              p.position, p.velocity);
+    return c;
+  };
   for (const auto& e : log.events) {
     if (e.kind == sim::EventKind::kCollisionWall) {
       collisions.push_back({e.t, true, -1, true});
@@ -169,19 +191,12 @@ void MetricContext::find_collisions() {
       const auto found = events_at.find(t);
       bool counted = false;
       for (size_t k = 0; k < people.size(); ++k) {
-        const sim::Event* event = nullptr;
-        if (found != events_at.end())
-          for (const auto* e : found->second)
-            if (e->other == static_cast<int>(k)) event = e;
-        bool in = event != nullptr ||
-                  (people[k].active && surface_distance(i, k) < params.collision_distance);
-        if (!in || t < window_end[k] - 1e-9) continue;
+        const Contact c = contact(i, k, found);
+        if (!c.in || t < window_end[k] - 1e-9) continue;
         window_end[k] = t + params.collision_cooldown;
         if (counted) continue;
         counted = true;
-        bool fault = event ? event->robot_at_fault
-                           : robot_at_fault(robot[i + 1].p, robot[i + 1].velocity(),
-                                            people[k].position, people[k].velocity);
+        bool fault = c.robot_at_fault;
         collisions.push_back({t, false, static_cast<int>(k), fault});
       }
     }
@@ -194,19 +209,10 @@ void MetricContext::find_collisions() {
       was_in.resize(people.size(), false);
       const auto found = events_at.find(log.steps[i].t);
       for (size_t k = 0; k < people.size(); ++k) {
-        const sim::Event* event = nullptr;
-        if (found != events_at.end())
-          for (const auto* e : found->second)
-            if (e->other == static_cast<int>(k)) event = e;
-        bool in = event != nullptr ||
-                  (people[k].active && surface_distance(i, k) < params.collision_distance);
-        if (in && !was_in[k]) {
-          bool fault = event ? event->robot_at_fault
-                             : robot_at_fault(robot[i + 1].p, robot[i + 1].velocity(),
-                                              people[k].position, people[k].velocity);
-          collisions.push_back({log.steps[i].t, false, static_cast<int>(k), fault});
-        }
-        was_in[k] = in;
+        const Contact c = contact(i, k, found);
+        if (c.in && !was_in[k])
+          collisions.push_back({log.steps[i].t, false, static_cast<int>(k), c.robot_at_fault});
+        was_in[k] = c.in;
       }
     }
   }
