@@ -1,4 +1,5 @@
 // The metric catalogue (a registry of Metric objects) and compute_metrics().
+#include <algorithm>
 #include <stdexcept>
 
 #include "eval/catalogue.h"
@@ -64,12 +65,40 @@ const std::vector<std::unique_ptr<Metric>>& metric_catalogue() {
   return catalogue;
 }
 
+namespace {
+
+// Levenshtein distance, for suggesting the metric a user probably meant.
+size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<size_t> row(b.size() + 1);
+  for (size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (size_t i = 1; i <= a.size(); ++i) {
+    size_t diagonal = row[0];
+    row[0] = i;
+    for (size_t j = 1; j <= b.size(); ++j) {
+      size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] != b[j - 1] ? 1 : 0)});
+      diagonal = up;
+    }
+  }
+  return row[b.size()];
+}
+
+}  // namespace
+
 const Metric& find_metric(const std::string& id) {
   for (const auto& m : metric_catalogue())
     if (m->id() == id) return *m;
-  std::string known;
-  for (const auto& m : metric_catalogue()) known += (known.empty() ? "" : ", ") + m->id();
-  throw std::invalid_argument("unknown metric '" + id + "' (known: " + known + ")");
+  // The catalogue has hundreds of ids: name the five closest, not all of them.
+  std::vector<std::pair<size_t, std::string>> ranked;
+  for (const auto& m : metric_catalogue()) ranked.emplace_back(edit_distance(id, m->id()), m->id());
+  std::stable_sort(ranked.begin(), ranked.end(),
+                   [](const auto& x, const auto& y) { return x.first < y.first; });
+  std::string closest;
+  for (size_t i = 0; i < ranked.size() && i < 5; ++i)
+    closest += (closest.empty() ? "" : ", ") + ranked[i].second;
+  throw std::invalid_argument("unknown metric '" + id + "' (closest of " +
+                              std::to_string(ranked.size()) + ": " + closest +
+                              "; docs/metrics.md lists them all)");
 }
 
 std::vector<OutputInfo> profile_outputs(const std::string& profile) {

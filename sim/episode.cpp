@@ -1,7 +1,10 @@
 #include "sim/episode.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
+
+#include "scenarios/suite.h"
 
 namespace socnav::sim {
 namespace {
@@ -26,7 +29,10 @@ void Episode::timed(const char* stage, F&& f) {
 Episode::Episode(const scenarios::Scenario& scenario, const RunOptions& options)
     : scenario_(scenario), options_(options) {
   policy_name_ = options.policy.empty() ? scenario.policy.name : options.policy;
-  time_limit_ = options.max_time > 0 ? options.max_time : scenario.time_limit;
+  // Capped like a scenario's time_limit, so no caller (CLI, sweep, library, Python) can ask for an
+  // episode that never ends.
+  time_limit_ = std::min(options.max_time > 0 ? options.max_time : scenario.time_limit,
+                         scenarios::kMaxEpisodeTime);
   limits_ = limits_from(scenario.robot);
   log_.dt = scenario.physics_dt;
 

@@ -110,13 +110,19 @@ CommandRegistrar reg("serve", [](CLI::App& app) -> std::function<int()> {
   cmd->add_option("--name", args->name, "Model name reported by the API")->capture_default_str();
   cmd->add_option("--answerer", args->answerer,
                   "model, or image-rule (a documented test rule, no model)")->capture_default_str();
-  cmd->add_option("--threads", args->threads, "Torch threads")->capture_default_str();
-  cmd->add_option("--timeout", args->timeout_s, "Generation budget per request in s (0: none)");
+  cmd->add_option("--threads", args->threads, "Torch threads")
+      ->transform(IntRange(1, 256))
+      ->capture_default_str();
+  cmd->add_option("--timeout", args->timeout_s, "Generation budget per request in s (0: none)")
+      ->check(RealRange(0, 3600));
   cmd->add_flag("--task-prompt", args->task_prompt, "Prepend E-SocialNav's task prompt");
-  cmd->add_option("--workers", args->workers, "Threads decoding chat requests (answers: one at a time)")
-      ->check(CLI::Range(1, 64))->capture_default_str();
+  cmd->add_option("--workers", args->workers,
+                  "Threads decoding chat requests (answers: one at a time)")
+      ->transform(IntRange(1, 64))
+      ->capture_default_str();
   cmd->add_option("--queue", args->queue_limit, "Chat requests that may wait; more get 503")
-      ->check(CLI::Range(1, 100000))->capture_default_str();
+      ->transform(IntRange(1, 100000))
+      ->capture_default_str();
   return [args] { return run(*args); };
 });
 
