@@ -2,11 +2,10 @@
 
 #include <cmath>
 #include <cstdio>
-#include <fstream>
-#include <sstream>
 
 #include "scenarios/value.h"
 #include "sim/core/input_error.h"
+#include "sim/core/outside_file.h"
 
 namespace socnav::eval {
 namespace {
@@ -187,11 +186,7 @@ Baseline baseline_from_json_text(const std::string& text, const std::string& fil
 }
 
 Baseline read_baseline(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError({path, 0, 0}, "cannot read baseline file");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return baseline_from_json_text(ss.str(), path);
+  return baseline_from_json_text(sim::read_outside_file(path), path);
 }
 
 const Tolerance& Tolerances::for_metric(const std::string& name) const {

@@ -5,13 +5,12 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
-#include <fstream>
 #include <limits>
 #include <set>
-#include <sstream>
 #include <unordered_set>
 
 #include "sim/core/input_error.h"
+#include "sim/core/outside_file.h"
 
 namespace socnav::eval {
 namespace {
@@ -217,11 +216,7 @@ double cosine(const std::vector<float>& a, const std::vector<float>& b) {
 }
 
 WordVectors WordVectors::load(const std::string& path, long max_words) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError({path, 0, 0}, "cannot open word-vector file");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return from_text(ss.str(), path, max_words);
+  return from_text(sim::read_outside_file(path), path, max_words);
 }
 
 WordVectors WordVectors::from_text(const std::string& text, const std::string& name,
