@@ -6,7 +6,8 @@ find_package(GTest REQUIRED)
 file(GLOB test_dirs LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)
 foreach(dir ${test_dirs})
   get_filename_component(area ${dir} NAME)
-  if(NOT IS_DIRECTORY ${dir} OR area STREQUAL "bench" OR area STREQUAL "data")
+  if(NOT IS_DIRECTORY ${dir} OR area STREQUAL "bench" OR area STREQUAL "data" OR
+     area STREQUAL "fuzz")
     continue()
   endif()
   file(GLOB sources CONFIGURE_DEPENDS ${dir}/*.cpp)
@@ -30,6 +31,9 @@ endforeach()
 add_test(NAME test_slurm COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm/slurm_test.sh
          $<TARGET_FILE:socnav>)
 set_tests_properties(test_slurm PROPERTIES TIMEOUT 300)
+
+# Fuzz targets (their own main, no gtest): test_fuzz_smoke here, libFuzzer binaries in `make fuzz`.
+add_subdirectory(fuzz)
 
 if(SOCNAV_BUILD_BENCH)
   add_subdirectory(bench)
