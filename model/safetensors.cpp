@@ -275,7 +275,8 @@ torch::Tensor SafetensorsFile::tensor(const std::string& name) const {
   if (reinterpret_cast<std::uintptr_t>(data) % c10::elementSize(e.dtype) != 0) {
     // Misaligned for its dtype (a writer that did not pad the header): copy once.
     torch::Tensor out = torch::empty(e.shape, options);
-    std::memcpy(out.data_ptr(), data, e.end - e.begin);
+    // An empty tensor has no storage (data_ptr() is null): memcpy(nullptr, .., 0) is UB.
+    if (e.end > e.begin) std::memcpy(out.data_ptr(), data, e.end - e.begin);
     return out;
   }
   std::shared_ptr<const Mapping> keep = mapping_;

@@ -271,8 +271,15 @@ std::unique_ptr<BpeTokenizer> BpeTokenizer::from_json_text(const std::string& te
     fail("pre_tokenizer '" + (j.contains("pre_tokenizer") ? type_of(j["pre_tokenizer"]) : "missing") +
          "' is not supported (expected ByteLevel: GPT-2 / CodeGen / Phi-2 byte-level BPE)");
   const Json& pre = j["pre_tokenizer"];
-  if (pre.contains("add_prefix_space")) options.add_prefix_space = pre["add_prefix_space"].get<bool>();
-  if (pre.contains("use_regex")) options.use_regex = pre["use_regex"].get<bool>();
+  // A key of the wrong type is the file's fault, not a json::type_error (fuzz target tokenizer).
+  auto pre_flag = [&](const char* key, bool& out) {
+    if (!pre.contains(key)) return;
+    if (!pre[key].is_boolean())
+      fail(std::string("pre_tokenizer.") + key + ": expected true or false, got " + pre[key].dump());
+    out = pre[key].get<bool>();
+  };
+  pre_flag("add_prefix_space", options.add_prefix_space);
+  pre_flag("use_regex", options.use_regex);
   if (j.contains("decoder") && !j["decoder"].is_null() && type_of(j["decoder"]) != "ByteLevel")
     fail("decoder '" + type_of(j["decoder"]) + "' is not supported (expected ByteLevel)");
 
@@ -338,6 +345,9 @@ std::unique_ptr<BpeTokenizer> BpeTokenizer::from_json_text(const std::string& te
       if (!e.is_object() || !e.contains("id") || !e["id"].is_number_integer() ||
           !e.contains("content") || !e["content"].is_string())
         fail(where + "expected {\"id\": N, \"content\": \"...\", ...}");
+      if (e["id"].get<long long>() < 0 || e["id"].get<long long>() > kMaxTokenId)
+        fail(where + "expected an id in [0, " + std::to_string(kMaxTokenId) + "], got " +
+             e["id"].dump());
       AddedToken a;
       a.id = e["id"].get<int>();
       a.content = e["content"].get<std::string>();
