@@ -133,6 +133,19 @@ Suite load_suite(const std::string& path) {
     }
     std::map<std::string, size_t> variation_of_label;
     auto variations = expand_vary(s.vary, suite_vary);
+    // Counted before anything is stored (each factor is at most 1,000,000, so no overflow).
+    const double more = static_cast<double>(variations.size()) *
+                        static_cast<double>(policies.size()) * static_cast<double>(seeds.size());
+    if (static_cast<double>(suite.episodes.size()) + more > static_cast<double>(kMaxSuiteEpisodes)) {
+      const Value* seeds_at = doc.find("seeds");
+      throw InputError(seeds_at ? seeds_at->where : SourceLocation{path, 0, 0},
+                       "the suite expands to more than " + std::to_string(kMaxSuiteEpisodes) +
+                           " episodes (" + std::to_string(suite.episodes.size()) + " before " +
+                           file + ", which adds " + std::to_string(variations.size()) +
+                           " variation(s) x " + std::to_string(policies.size()) +
+                           " policies x " + std::to_string(seeds.size()) +
+                           " seeds); split it into smaller suites");
+    }
     for (size_t vi = 0; vi < variations.size(); ++vi) {
       const auto& variation = variations[vi];
       // Two variations with one label (a value listed twice on an axis) would share keys.

@@ -14,6 +14,11 @@ namespace socnav::scenarios {
 // s; the cap on a scenario's time_limit (scenarios/loader.cpp), and so on every --max-time.
 inline constexpr double kMaxEpisodeTime = 36000;
 
+// Most episodes one suite may expand to: a 150-byte suite (seeds: 1000000 x 6 policies x a
+// folder) would otherwise allocate gigabytes before anything runs. Split bigger sweeps into
+// suites (or shards of one: --shard I/N runs a slice of the same list).
+inline constexpr size_t kMaxSuiteEpisodes = 1000000;
+
 struct EpisodeSpec {
   std::string scenario_file;   // path as resolved from the suite file
   std::string scenario_name;

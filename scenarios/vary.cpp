@@ -312,8 +312,12 @@ std::vector<Variation> expand_vary(const Value& scenario_vary, const Value& suit
   // Draw every random axis up front, from its own stream, so adding an axis never changes the
   // values of another.
   size_t grid_points = 1;
-  for (const Axis* a : grid) grid_points *= a->spec->list.size();
-  if (grid_points * static_cast<size_t>(samples) > 1000000) {
+  // Checked as it grows: a product of many axes could wrap size_t and pass a final check.
+  for (const Axis* a : grid) {
+    grid_points *= a->spec->list.size();
+    if (grid_points > 1000000) break;
+  }
+  if (grid_points > 1000000 || grid_points * static_cast<size_t>(samples) > 1000000) {
     (suite.where ? suite.where : own.where)->fail("vary: more than 1,000,000 variations");
   }
   std::vector<std::vector<Value>> drawn(random.size());
