@@ -17,6 +17,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <thread>
@@ -324,11 +325,34 @@ struct Response {
 };
 
 // Reads one response (Content-Length framed), then checks briefly whether the server closed.
+// Bytes read past the end of a response, kept for the next read on the same connection: two
+// pipelined responses may arrive in one recv.
+std::map<int, std::string>& unread() {
+  static std::map<int, std::string> bytes;
+  return bytes;
+}
+
 Response read_response(int fd, double timeout_s = 10, bool check_close = false) {
   Response r;
-  std::string buf;
+  std::string buf = std::move(unread()[fd]);
+  unread().erase(fd);
   const auto until = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(timeout_s));
   size_t head_end = std::string::npos, need = 0;
+  auto parse_head = [&] {  // true for an interim 100 response
+    if (head_end != std::string::npos || (head_end = buf.find("\r\n\r\n")) == std::string::npos)
+      return false;
+    head_end += 4;
+    r.head = buf.substr(0, head_end);
+    size_t cl = r.head.find("Content-Length: ");
+    need = cl == std::string::npos ? 0 : std::stoul(r.head.substr(cl + 16));
+    return r.head.rfind("HTTP/1.1 100", 0) == 0;
+  };
+  auto interim = [&] {  // the caller reads again for the final response
+    r.status = 100;
+    if (buf.size() > head_end) unread()[fd] = buf.substr(head_end);
+    return r;
+  };
+  if (parse_head()) return interim();
   while (Clock::now() < until) {
     if (head_end != std::string::npos && buf.size() >= head_end + need) break;
     if (!readable(fd, 0.05)) continue;
@@ -339,20 +363,12 @@ Response read_response(int fd, double timeout_s = 10, bool check_close = false) 
       break;
     }
     buf.append(tmp, static_cast<size_t>(n));
-    if (head_end == std::string::npos && (head_end = buf.find("\r\n\r\n")) != std::string::npos) {
-      head_end += 4;
-      r.head = buf.substr(0, head_end);
-      size_t cl = r.head.find("Content-Length: ");
-      need = cl == std::string::npos ? 0 : std::stoul(r.head.substr(cl + 16));
-      if (r.head.rfind("HTTP/1.1 100", 0) == 0) {  // interim: the caller reads again
-        r.status = 100;
-        return r;
-      }
-    }
+    if (parse_head()) return interim();
   }
   if (head_end == std::string::npos || buf.size() < head_end + need) return r;
   r.status = std::stoi(r.head.substr(9, 3));
   r.body = buf.substr(head_end, need);
+  if (buf.size() > head_end + need) unread()[fd] = buf.substr(head_end + need);
   if (check_close && !r.closed && readable(fd, 0.5)) {
     char tmp[256];
     r.closed = ::recv(fd, tmp, sizeof(tmp), 0) <= 0;
