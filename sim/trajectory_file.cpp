@@ -6,6 +6,7 @@
 #include <optional>
 #include <sstream>
 
+#include "eval/metric_context.h"
 #include "sim/core/csv.h"
 #include "sim/core/input_error.h"
 #include "sim/episode_output.h"
@@ -365,9 +366,7 @@ void derive_events(EpisodeLog& log, const eval::EpisodeInfo& info) {
       double r = k < log.attributes.size() ? log.attributes[k].radius : PersonAttributes{}.radius;
       bool now = p.active && (p.position - x).norm() < info.robot_radius + r;
       if (now && !touching[k]) {
-        // The simulator's fault rule: the robot's speed toward the person against theirs.
-        Vec2 e = (p.position - x).normalized();
-        bool robot_fault = u.dot(e) >= -p.velocity.dot(e);
+        bool robot_fault = eval::robot_at_fault(x, u, p.position, p.velocity);
         log.events.push_back(
             {step.t, EventKind::kCollisionPerson, static_cast<int>(k), robot_fault});
         if (!first) first = Outcome::kCollision;
