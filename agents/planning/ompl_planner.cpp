@@ -391,7 +391,9 @@ Plan OmplPlanner::plan_drive(const PlanRequest& r, const ManeuverGoal& g, const 
     q.position = p.position;
     q.velocity = p.velocity;
     double now = (start - p.position).norm();
-    q.hard = std::min(r.robot.radius + p.radius + config_.personal_margin, now - 0.02);
+    double margin = p.velocity.norm() < config_.standing_speed ? config_.standing_margin
+                                                               : config_.personal_margin;
+    q.hard = std::min(r.robot.radius + p.radius + margin, now - 0.02);
     sim::Vec2 to_robot = start - p.position;
     q.space = PersonalSpace(p.velocity, std::atan2(to_robot.y(), to_robot.x()));  // standing: face us
     geo->people.push_back(q);

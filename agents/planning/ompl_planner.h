@@ -34,6 +34,10 @@ struct OmplPlannerConfig {
   bool anytime = false;
   double proxemic_weight = 3.0;       // extra cost per m of path per unit of Gaussian
   double personal_margin = 0.25;      // m, hard gap kept beyond both body radii
+  // A standing person (slower than standing_speed) has no prediction error to allow for, and a
+  // corridor may leave no more room beside them (pedestrian_obstruction: 0.25 m left a 5 cm band).
+  double standing_margin = 0.10;      // m, the same gap for a standing person
+  double standing_speed = 0.3;        // m/s
   double wall_margin = 0.05;          // m, hard gap kept beyond the robot radius from walls
   double window_margin = 1.5;         // m, sampling box around the start and the sub-goal
   double range = 1.2;                 // m, longest tree edge (RRT*)

@@ -242,6 +242,16 @@ sim::Vec2 RouteField::lookahead(sim::Vec2 p, double distance) const {
   const int dx8[8] = {1, -1, 0, 0, 1, 1, -1, -1};
   const int dy8[8] = {0, 0, 1, -1, 1, -1, 1, -1};
   sim::Vec2 last_visible = centre(cell);
+  // Hard by an inner corner, every straight line to the descent ahead may cut the corner, so the
+  // farthest visible point stays next to p and a sub-goal there is "already reached" (the robot
+  // froze at blind_corner's corner). Then the descent point kMinAhead m on is used instead:
+  // its cells are free, and a planner searches round the corner to it.
+  constexpr double kMinAhead = 0.6;  // m
+  sim::Vec2 descent_ahead = last_visible;
+  bool have_descent_ahead = false;
+  auto result = [&] {
+    return (last_visible - p).norm() < kMinAhead && have_descent_ahead ? descent_ahead : last_visible;
+  };
   double travelled = (centre(cell) - p).norm();
   for (int guard = 0; guard < nx_ * ny_; ++guard) {
     int x = cell % nx_, y = cell / nx_;
@@ -256,13 +266,17 @@ sim::Vec2 RouteField::lookahead(sim::Vec2 p, double distance) const {
         next = n;
       }
     }
-    if (next < 0) return travelled + (goal_ - centre(cell)).norm() <= distance ? goal_ : last_visible;
+    if (next < 0) return travelled + (goal_ - centre(cell)).norm() <= distance ? goal_ : result();
     travelled += (centre(next) - centre(cell)).norm();
     cell = next;
     if (segment_free(p, centre(cell), r)) last_visible = centre(cell);
-    if (travelled >= distance) return last_visible;
+    if (!have_descent_ahead && (centre(cell) - p).norm() >= std::min(distance, kMinAhead)) {
+      descent_ahead = centre(cell);
+      have_descent_ahead = true;
+    }
+    if (travelled >= distance) return result();
   }
-  return last_visible;
+  return result();
 }
 
 sim::Vec2 RouteField::direction(sim::Vec2 p) const {

@@ -40,7 +40,7 @@ const std::vector<Candidate>& candidates() {
 constexpr double kStandingSpeed = 0.3;  // m/s
 constexpr double kBlockerReach = 6.0;   // m, only blockers this near the robot
 constexpr double kBlockerMargin = 0.15; // m, surface gap the people-aware route keeps
-constexpr double kPlannerMargin = 0.25; // m, the OMPL planner's personal_margin
+constexpr double kPlannerMargin = 0.10; // m, the OMPL planner's standing_margin
 constexpr double kWindow = 6.0;         // m, half-size of the re-solved square
 constexpr double kDetourLook = 1.5;     // m, look-ahead of a detour round a blocker
 
@@ -55,6 +55,7 @@ struct Person {
   sim::Vec2 position, velocity;
   double radius;
   PersonalSpace space;
+  bool standing;
 };
 
 }  // namespace
@@ -180,7 +181,8 @@ struct OracleScorer::Impl {
         sim::Vec2 q = person.position + t * person.velocity;
         double gap = (p - q).norm() - robot.radius - person.radius;
         if (gap < 0) hit = true;
-        else if (gap < c.safe_gap) safety += (c.safe_gap - gap) * (c.safe_gap - gap) * c.dt;
+        double keep = person.standing ? c.standing_gap : c.safe_gap;
+        if (gap >= 0 && gap < keep) safety += (keep - gap) * (keep - gap) * c.dt;
         prox += person.space.cost(p - q) * c.dt;
       }
       if (hit) {
@@ -223,7 +225,8 @@ OracleChoice OracleScorer::choose(const sim::Snapshot& snap, const scenarios::Sc
     double radius = i < snap.attributes.size() ? snap.attributes[i].radius : 0.25;
     req.people.push_back({p.position, p.velocity, radius, p.id, ""});
     // A standing person's personal space faces their heading (the way they last walked).
-    people.push_back({p.position, p.velocity, radius, PersonalSpace(p.velocity, p.heading)});
+    people.push_back({p.position, p.velocity, radius, PersonalSpace(p.velocity, p.heading),
+                      p.velocity.norm() < kStandingSpeed});
   }
 
   // The people-aware route: standing (slow) people near the robot, and the o-space of a group
@@ -305,11 +308,12 @@ class OraclePolicy : public Policy {
 
 std::unique_ptr<Policy> make_oracle_policy(const scenarios::PolicySpec& spec) {
   const auto& p = spec.params;
-  p.check_keys({"horizon", "safe_gap", "safety", "proxemics", "progress", "collision",
-                "tie_margin"});
+  p.check_keys({"horizon", "safe_gap", "standing_gap", "safety", "proxemics", "progress",
+                "collision", "tie_margin"});
   OracleConfig c;
   c.horizon = p.number("horizon", c.horizon, 0.5, 10.0);
   c.safe_gap = p.number("safe_gap", c.safe_gap, 0.0, 3.0);
+  c.standing_gap = p.number("standing_gap", c.standing_gap, 0.0, 3.0);
   c.safety = p.number("safety", c.safety, 0.0, 1e4);
   c.proxemics = p.number("proxemics", c.proxemics, 0.0, 1e4);
   c.progress = p.number("progress", c.progress, 0.0, 1e4);

@@ -42,6 +42,7 @@ struct OracleConfig {
   double collision = 100.0;    // cost of a contact, plus the same per s of remaining horizon
   double safety = 30.0;        // cost per m^2 of gap below safe_gap, per s
   double safe_gap = 0.4;       // m, surface distance to people below which safety costs start
+  double standing_gap = 0.2;   // m, the same for a standing person (they do not walk into us)
   double proxemics = 1.5;      // cost per unit of Gaussian, per s
   double progress = 1.0;       // reward per m along the route
   double tie_margin = 0.05;
