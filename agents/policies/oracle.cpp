@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include "agents/perception/visibility.h"
 #include "agents/planning/maneuver.h"
 #include "agents/planning/route.h"
 #include "agents/planning/social_cost.h"
@@ -218,10 +219,15 @@ OracleChoice OracleScorer::choose(const sim::Snapshot& snap, const scenarios::Sc
   req.map = &s.map;
   req.limits = lim;
   req.horizon = impl_->config.horizon;
+  // The people the oracle reacts to: everyone, or (observable) those the camera shows.
+  std::vector<bool> seen(snap.people.size(), !impl_->config.observable);
+  if (impl_->config.observable)
+    for (const VisiblePerson& v : visible_by_geometry(snap, s))
+      if (v.id >= 0 && v.id < static_cast<int>(seen.size())) seen[v.id] = true;
   std::vector<Person> people;
   for (size_t i = 0; i < snap.people.size(); ++i) {
     const auto& p = snap.people[i];
-    if (!p.active) continue;
+    if (!p.active || !seen[i]) continue;
     double radius = i < snap.attributes.size() ? snap.attributes[i].radius : 0.25;
     req.people.push_back({p.position, p.velocity, radius, p.id, ""});
     // A standing person's personal space faces their heading (the way they last walked).
@@ -237,7 +243,7 @@ OracleChoice OracleScorer::choose(const sim::Snapshot& snap, const scenarios::Sc
   std::vector<GroupSum> groups;
   for (size_t i = 0; i < snap.people.size(); ++i) {
     const auto& p = snap.people[i];
-    if (!p.active) continue;
+    if (!p.active || !seen[i]) continue;
     double radius = i < snap.attributes.size() ? snap.attributes[i].radius : 0.25;
     int group = p.group;
     bool standing = p.velocity.norm() < kStandingSpeed;
@@ -259,7 +265,7 @@ OracleChoice OracleScorer::choose(const sim::Snapshot& snap, const scenarios::Sc
     if ((centre - here).norm() > kBlockerReach) continue;
     double spread = 0;
     for (size_t i = 0; i < snap.people.size(); ++i)
-      if (snap.people[i].active && snap.people[i].group == static_cast<int>(gi))
+      if (snap.people[i].active && seen[i] && snap.people[i].group == static_cast<int>(gi))
         spread += (snap.people[i].position - centre).norm() / gs.n;
     double r = spread - snap.robot.radius;  // the o-space, short of where a member stands
     if (r > 0.2) discs.push_back({centre, r});
@@ -291,8 +297,9 @@ namespace {
 
 class OraclePolicy : public Policy {
  public:
-  explicit OraclePolicy(OracleConfig config) : scorer_(config) {}
-  std::string name() const override { return "oracle"; }
+  explicit OraclePolicy(OracleConfig config)
+      : scorer_(config), name_(config.observable ? "oracle-observable" : "oracle") {}
+  std::string name() const override { return name_; }
   Decision decide(const Observation& obs) override {
     Decision d;
     d.action = scorer_.choose(obs.snapshot, obs.scenario).action;
@@ -302,14 +309,15 @@ class OraclePolicy : public Policy {
 
  private:
   OracleScorer scorer_;
+  std::string name_;
 };
 
 }  // namespace
 
-std::unique_ptr<Policy> make_oracle_policy(const scenarios::PolicySpec& spec) {
+std::unique_ptr<Policy> make_oracle_policy(const scenarios::PolicySpec& spec, bool observable) {
   const auto& p = spec.params;
   p.check_keys({"horizon", "safe_gap", "standing_gap", "safety", "proxemics", "progress",
-                "collision", "tie_margin"});
+                "collision", "tie_margin", "observable"});
   OracleConfig c;
   c.horizon = p.number("horizon", c.horizon, 0.5, 10.0);
   c.safe_gap = p.number("safe_gap", c.safe_gap, 0.0, 3.0);
@@ -319,6 +327,7 @@ std::unique_ptr<Policy> make_oracle_policy(const scenarios::PolicySpec& spec) {
   c.progress = p.number("progress", c.progress, 0.0, 1e4);
   c.collision = p.number("collision", c.collision, 0.0, 1e6);
   c.tie_margin = p.number("tie_margin", c.tie_margin, 0.0, 10.0);
+  c.observable = observable || p.boolean("observable", false);
   return std::make_unique<OraclePolicy>(c);
 }
 

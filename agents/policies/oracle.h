@@ -45,9 +45,16 @@ struct OracleConfig {
   double proxemics = 1.5;      // cost per unit of Gaussian, per s
   double progress = 1.0;       // reward per m along the route
   double tie_margin = 0.05;
+  // true: react only to the people the camera shows (agents/perception/visibility.h: field of
+  // view, range, walls, occlusion), with their velocities (observable across frames while in
+  // view). The privileged default sees everyone, also behind the robot and round corners.
+  bool observable = false;
 };
 
-std::unique_ptr<Policy> make_oracle_policy(const scenarios::PolicySpec& spec);
+// observable: the "oracle-observable" policy (OracleConfig::observable), also the `observable`
+// parameter of "oracle".
+std::unique_ptr<Policy> make_oracle_policy(const scenarios::PolicySpec& spec,
+                                           bool observable = false);
 
 // The oracle's choice for one scene, with the score of every candidate (for tests and for the
 // data engine's explanations). Lower score is better.

@@ -33,6 +33,9 @@ const std::vector<std::pair<std::string, Factory>>& factories() {
       {"oracle", [](const auto& spec, const auto&, const auto&) {
          return make_oracle_policy(spec);
        }},
+      {"oracle-observable", [](const auto& spec, const auto&, const auto&) {
+         return make_oracle_policy(spec, /*observable=*/true);
+       }},
       {"social-force", [](const auto& spec, const auto& scenario, const auto&) {
          return make_crowd_model_policy("social-force", "sfm", spec, scenario);
        }},

@@ -12,11 +12,17 @@
 #include <vector>
 
 #include "agents/action.h"
+#include "agents/perception/visibility.h"
 #include "scenarios/scenario.h"
 #include "sim/core/types.h"
-#include "sim/dataset/visibility.h"
 
 namespace socnav::sim::dataset {
+
+// The visible sets live with the policies that also use them (agents/perception/visibility.h).
+using agents::visible_by_geometry;
+using agents::visible_from_pixel_counts;
+using agents::VisibilityOptions;
+using agents::VisiblePerson;
 
 // The five questions, in dialog order. Q1, Q2 and Q4 are the paper's wording; Q3 and Q5 (not
 // public in the paper) are ours.

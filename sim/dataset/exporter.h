@@ -21,12 +21,12 @@
 #include <string>
 #include <vector>
 
+#include "agents/perception/visibility.h"
 #include "scenarios/suite.h"
 #include "sim/core/image.h"
 #include "sim/episode.h"
 #include "sim/dataset/annotator.h"
 #include "sim/dataset/dpo.h"
-#include "sim/dataset/visibility.h"
 
 namespace socnav::sim::dataset {
 

@@ -9,7 +9,7 @@
 #include "scenarios/scenario.h"
 #include "sim/dataset/annotator.h"
 #include "sim/dataset/dpo.h"
-#include "sim/dataset/visibility.h"
+#include "agents/perception/visibility.h"
 
 namespace socnav::sim::dataset {
 namespace {

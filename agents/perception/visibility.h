@@ -3,13 +3,14 @@
 // frame. Two sources: the renderer's per-pixel instance ids (exact: field of view, occlusion by
 // walls and by other people, image size), or, when no id image is available, geometry (the
 // camera's horizontal field of view, range, line of sight past walls, and occlusion by nearer
-// people's bodies).
+// people's bodies). In agents/ because the observable oracle (oracle.h) reacts only to what the
+// camera shows; the dataset annotator uses the same sets.
 #include <vector>
 
 #include "scenarios/scenario.h"
 #include "sim/core/types.h"
 
-namespace socnav::sim::dataset {
+namespace socnav::agents {
 
 struct VisiblePerson {
   int id = 0;      // person id (index into Snapshot::people)
@@ -24,14 +25,14 @@ struct VisibilityOptions {
 // People inside the camera's horizontal field of view (centre within hfov/2 plus the body's
 // angular radius), within max_range, with a clear line of sight past walls, and whose centre ray
 // does not pass through a nearer person's body. Sorted by id.
-std::vector<VisiblePerson> visible_by_geometry(const Snapshot& snapshot,
+std::vector<VisiblePerson> visible_by_geometry(const sim::Snapshot& snapshot,
                                                const scenarios::Scenario& scenario,
                                                const VisibilityOptions& options = {});
 
 // People with at least min_pixels pixels in the id image and within max_range.
 // pixels_per_person: (n_people) pixel counts of each person id in the frame's instance-id image.
-std::vector<VisiblePerson> visible_from_pixel_counts(const Snapshot& snapshot,
+std::vector<VisiblePerson> visible_from_pixel_counts(const sim::Snapshot& snapshot,
                                                      const std::vector<int>& pixels_per_person,
                                                      const VisibilityOptions& options = {});
 
-}  // namespace socnav::sim::dataset
+}  // namespace socnav::agents

@@ -1,8 +1,14 @@
-#include "sim/dataset/visibility.h"
+#include "agents/perception/visibility.h"
 
 #include <cmath>
 
-namespace socnav::sim::dataset {
+namespace socnav::agents {
+
+using sim::PersonState;
+using sim::Pose2;
+using sim::Snapshot;
+using sim::Vec2;
+using sim::wrap_angle;
 
 std::vector<VisiblePerson> visible_by_geometry(const Snapshot& snapshot,
                                                const scenarios::Scenario& scenario,
@@ -21,7 +27,7 @@ std::vector<VisiblePerson> visible_by_geometry(const Snapshot& snapshot,
     const double bearing = wrap_angle(std::atan2(rel.y(), rel.x()) - pose.theta);
     const double angular_radius = std::asin(std::min(1.0, radius / distance));
     if (std::abs(bearing) > half_fov + angular_radius) continue;
-    if (!line_of_sight(eye, p.position, scenario.map)) continue;
+    if (!sim::line_of_sight(eye, p.position, scenario.map)) continue;
     bool occluded = false;
     for (size_t j = 0; j < snapshot.people.size() && !occluded; ++j) {
       const PersonState& q = snapshot.people[j];
@@ -53,4 +59,4 @@ std::vector<VisiblePerson> visible_from_pixel_counts(const Snapshot& snapshot,
   return out;
 }
 
-}  // namespace socnav::sim::dataset
+}  // namespace socnav::agents
