@@ -5,6 +5,8 @@
 #include <cstdio>
 #include <stdexcept>
 
+#include "agents/perception/visibility.h"
+
 namespace socnav::agents {
 namespace {
 
@@ -19,7 +21,8 @@ std::string join(const std::vector<std::string>& items) {
 }  // namespace
 
 const std::vector<std::string>& observation_kinds() {
-  static const std::vector<std::string> kKinds = {kObservationRoute, kObservationSpeed};
+  static const std::vector<std::string> kKinds = {kObservationRoute, kObservationSpeed,
+                                                  kObservationPeople};
   return kKinds;
 }
 
@@ -66,15 +69,59 @@ std::string speed_sentence(double v) {
   return buf;
 }
 
+std::string people_sentence(const sim::Snapshot& snapshot, const scenarios::Scenario& scenario) {
+  constexpr double kStanding = 0.3;     // m/s, slower is "standing"
+  constexpr double kStraight = 0.7;     // |cos| of the walking direction to the line of sight
+  constexpr double kAheadAngle = 0.26;  // rad (15 degrees): "ahead" rather than "ahead on a side"
+  const sim::Pose2& pose = snapshot.robot.pose;
+  struct Seen {
+    double distance;
+    int index;
+  };
+  std::vector<Seen> seen;
+  for (const VisiblePerson& v : visible_by_geometry(snapshot, scenario))
+    for (size_t i = 0; i < snapshot.people.size(); ++i)
+      if (snapshot.people[i].id == v.id)
+        seen.push_back({(snapshot.people[i].position - pose.position()).norm(), static_cast<int>(i)});
+  if (seen.empty()) return "Nobody is in view.";
+  std::stable_sort(seen.begin(), seen.end(),
+                   [](const Seen& a, const Seen& b) { return a.distance < b.distance; });
+  const double c = std::cos(pose.theta), s = std::sin(pose.theta);
+  std::string out;
+  for (size_t k = 0; k < seen.size() && k < static_cast<size_t>(kMaxPeopleSaid); ++k) {
+    const sim::PersonState& p = snapshot.people[seen[k].index];
+    const sim::Vec2 rel = p.position - pose.position();
+    const double bearing = sim::wrap_angle(std::atan2(rel.y(), rel.x()) - pose.theta);
+    const long metres = std::lround(seen[k].distance);
+    std::string where = metres < 1 ? "less than 1 m" : std::to_string(metres) + " m";
+    where += std::abs(bearing) < kAheadAngle ? " ahead"
+                                             : (bearing > 0 ? " ahead on the left" : " ahead on the right");
+    std::string motion;
+    const double speed = p.velocity.norm();
+    if (speed < kStanding) {
+      motion = "standing";
+    } else {
+      const double towards = -p.velocity.dot(rel) / (speed * std::max(1e-6, rel.norm()));
+      const double left = -s * p.velocity.x() + c * p.velocity.y();  // robot frame, y to the left
+      if (towards > kStraight) motion = "walking toward the robot";
+      else if (towards < -kStraight) motion = "walking away";
+      else motion = left > 0 ? "crossing to the left" : "crossing to the right";
+    }
+    out += (out.empty() ? "" : " ") + std::string("A person ") + where + " is " + motion + ".";
+  }
+  return out;
+}
+
 std::string observation_text(const std::vector<std::string>& kinds, const RouteField& route,
-                             const sim::RobotState& robot) {
+                             const sim::Snapshot& snapshot, const scenarios::Scenario& scenario) {
   check_observation_kinds(kinds);
   std::string out;
   auto add = [&](const std::string& sentence) { out += (out.empty() ? "" : " ") + sentence; };
   for (const auto& kind : observation_kinds()) {
     if (std::find(kinds.begin(), kinds.end(), kind) == kinds.end()) continue;
-    if (kind == kObservationRoute) add(route_sentence(route, robot.pose));
-    if (kind == kObservationSpeed) add(speed_sentence(robot.v));
+    if (kind == kObservationRoute) add(route_sentence(route, snapshot.robot.pose));
+    if (kind == kObservationSpeed) add(speed_sentence(snapshot.robot.v));
+    if (kind == kObservationPeople) add(people_sentence(snapshot, scenario));
   }
   return out;
 }

@@ -6,6 +6,9 @@
 //
 //   route: "The goal is 12 m away along the route, which leads 30 degrees to the left."
 //   speed: "The robot is moving at 0.6 m/s."
+//   people: "A person 3 m ahead on the left is walking toward the robot. A person 5 m ahead is
+//            standing."  (the nearest kMaxPeopleSaid people the camera shows, and how they move:
+//            the motion one frame cannot show; "Nobody is in view." when there is none)
 //
 // Angles are rounded to 10 degrees and distances to metres, so the words stay a small
 // vocabulary. Deterministic: same route and state, same text.
@@ -20,6 +23,8 @@ namespace socnav::agents {
 
 inline constexpr const char* kObservationRoute = "route";
 inline constexpr const char* kObservationSpeed = "speed";
+inline constexpr const char* kObservationPeople = "people";
+inline constexpr int kMaxPeopleSaid = 3;
 
 // Every known observation kind, in the order their sentences are written.
 const std::vector<std::string>& observation_kinds();
@@ -31,8 +36,11 @@ RouteField robot_route_field(const scenarios::Scenario& scenario, double robot_r
 
 std::string route_sentence(const RouteField& route, const sim::Pose2& pose);
 std::string speed_sentence(double v);
+// The visible people (agents/perception/visibility.h, by geometry, so that the dataset and the
+// policy see the same set) with their velocities, as a tracker over two frames would give them.
+std::string people_sentence(const sim::Snapshot& snapshot, const scenarios::Scenario& scenario);
 // The sentences of `kinds`, in the order of observation_kinds(), joined by spaces.
 std::string observation_text(const std::vector<std::string>& kinds, const RouteField& route,
-                             const sim::RobotState& robot);
+                             const sim::Snapshot& snapshot, const scenarios::Scenario& scenario);
 
 }  // namespace socnav::agents

@@ -122,7 +122,7 @@ class EsocialnavPolicy : public Policy {
     if (!route_) route_ = std::make_unique<RouteField>(
                      robot_route_field(obs.scenario, obs.snapshot.robot.radius));
     std::vector<std::string> q = questions_;
-    q.front() = observation_text(kinds, *route_, obs.snapshot.robot) + "\n" + q.front();
+    q.front() = observation_text(kinds, *route_, obs.snapshot, obs.scenario) + "\n" + q.front();
     return q;
   }
 

@@ -54,7 +54,7 @@ class OpenAiPolicy : public Policy {
     if (observation_.empty()) return question_;
     if (!route_) route_ = std::make_unique<RouteField>(
                      robot_route_field(obs.scenario, obs.snapshot.robot.radius));
-    return observation_text(observation_, *route_, obs.snapshot.robot) + "\n" + question_;
+    return observation_text(observation_, *route_, obs.snapshot, obs.scenario) + "\n" + question_;
   }
 
   model::ChatClient client_;

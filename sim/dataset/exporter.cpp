@@ -229,7 +229,7 @@ ExportSummary export_dataset(const scenarios::Suite& suite, const ExportOptions&
         std::string observation;
         if (!o.observation.empty()) {
           if (!route) route.emplace(agents::robot_route_field(scenario, snap.robot.radius));
-          observation = agents::observation_text(o.observation, *route, snap.robot);
+          observation = agents::observation_text(o.observation, *route, snap, scenario);
         }
         const std::string id = sample_id(index);
         const std::string image = "images/" + id + ".png";

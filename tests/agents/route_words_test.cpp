@@ -64,18 +64,59 @@ TEST(RouteWords, SpeedAndKinds) {
   EXPECT_EQ(speed_sentence(0.63), "The robot is moving at 0.6 m/s.");
   EXPECT_EQ(speed_sentence(0.01), "The robot is standing still.");
   EXPECT_EQ(speed_sentence(-0.3), "The robot is backing up at 0.3 m/s.");
-  const sim::StaticMap map = l_corridor();
-  const RouteField route = l_route(map);
-  sim::RobotState robot;
-  robot.pose = {0, 0, 0};
-  robot.v = 0.5;
-  EXPECT_EQ(observation_text({"speed", "route"}, route, robot),
-            route_sentence(route, robot.pose) + " The robot is moving at 0.5 m/s.");
-  EXPECT_EQ(observation_text({"speed"}, route, robot), "The robot is moving at 0.5 m/s.");
-  EXPECT_EQ(observation_text({}, route, robot), "");
+  scenarios::Scenario scenario;
+  scenario.map = l_corridor();
+  const RouteField route = l_route(scenario.map);
+  sim::Snapshot snap;
+  snap.robot.pose = {0, 0, 0};
+  snap.robot.v = 0.5;
+  EXPECT_EQ(observation_text({"speed", "route"}, route, snap, scenario),
+            route_sentence(route, snap.robot.pose) + " The robot is moving at 0.5 m/s.");
+  EXPECT_EQ(observation_text({"speed"}, route, snap, scenario), "The robot is moving at 0.5 m/s.");
+  EXPECT_EQ(observation_text({}, route, snap, scenario), "");
+  EXPECT_EQ(observation_text({"people"}, route, snap, scenario), "Nobody is in view.");
   EXPECT_THROW(check_observation_kinds({"route", "smell"}), std::invalid_argument);
   EXPECT_THROW(check_observation_kinds({"route", "route"}), std::invalid_argument);
   EXPECT_NO_THROW(check_observation_kinds(observation_kinds()));
+}
+
+sim::PersonState walker(int id, sim::Vec2 at, sim::Vec2 velocity) {
+  sim::PersonState p;
+  p.id = id;
+  p.position = at;
+  p.velocity = velocity;
+  return p;
+}
+
+// The people sentence: the nearest people the camera shows, nearest first, where they are and
+// how they walk relative to the robot; people out of view (behind, or round the corner) are not
+// said, and at most kMaxPeopleSaid are.
+TEST(RouteWords, PeopleSayWhereTheVisiblePeopleAreAndHowTheyMove) {
+  scenarios::Scenario scenario;
+  scenario.map = l_corridor();
+  sim::Snapshot snap;
+  snap.robot.pose = {2, 0, 0};
+  auto add = [&](sim::Vec2 at, sim::Vec2 v) {
+    snap.people.push_back(walker(static_cast<int>(snap.people.size()), at, v));
+    snap.attributes.push_back({});
+  };
+  add({8, 0.2}, {-1.0, 0.0});   // 6 m ahead, walking at the robot
+  add({5, 0.9}, {0.0, 0.0});    // 3 m ahead on the left (17 degrees), standing
+  add({0, 0}, {1.0, 0.0});      // behind: not seen
+  add({20, 8}, {0.0, -1.0});    // round the corner: not seen
+  EXPECT_EQ(people_sentence(snap, scenario),
+            "A person 3 m ahead on the left is standing. A person 6 m ahead is walking toward the "
+            "robot.");
+  snap.people[1].velocity = {0.0, -0.8};  // now crossing the robot's path to its right
+  snap.people[0].velocity = {1.2, 0.0};   // and walking away
+  EXPECT_EQ(people_sentence(snap, scenario),
+            "A person 3 m ahead on the left is crossing to the right. A person 6 m ahead is "
+            "walking away.");
+  for (int i = 0; i < 4; ++i) add({10.0 + i, -0.5}, {0.0, 0.0});
+  const std::string many = people_sentence(snap, scenario);
+  size_t said = 0;
+  for (size_t at = many.find("A person"); at != std::string::npos; at = many.find("A person", at + 1)) ++said;
+  EXPECT_EQ(said, static_cast<size_t>(kMaxPeopleSaid)) << many;
 }
 
 }  // namespace
