@@ -172,6 +172,9 @@ void Episode::execute(agents::Decision decision, size_t record, const Snapshot& 
     rec.timings_ms["plan"] = plan.planning_ms;
   } else {
     rec.plan_status = "direct";
+    rec.direct = true;
+    rec.v = last_decision_.v;
+    rec.w = last_decision_.w;
   }
   if (options_.on_decision) options_.on_decision(snap, last_decision_, trajectory_, frame);
 }

@@ -88,8 +88,10 @@ nlohmann::json episode_summary(const scenarios::Scenario& scenario, const RunOpt
   j["events"] = events;
   nlohmann::json decisions = nlohmann::json::array();
   for (const auto& d : result.log.decisions) {
-    decisions.push_back({{"t", d.t}, {"age", d.age}, {"text", d.text}, {"action", d.action},
-                         {"status", d.status}, {"plan_status", d.plan_status}});
+    nlohmann::json rec = {{"t", d.t},           {"age", d.age},       {"text", d.text},
+                          {"action", d.action}, {"status", d.status}, {"plan_status", d.plan_status}};
+    if (d.direct) rec["velocity"] = {d.v, d.w};
+    decisions.push_back(rec);
   }
   j["decisions"] = decisions;
   return j;

@@ -333,6 +333,13 @@ EpisodeFacts episode_facts_from_json(const std::string& text, const std::string&
         if (!d[key].is_string()) fail(std::string("decisions[].") + key, "a string");
         *field = d[key].get<std::string>();
       }
+      if (d.contains("velocity")) {
+        const auto& vw = d["velocity"];
+        if (!vw.is_array() || vw.size() != 2) fail("decisions[].velocity", "[v, w]");
+        rec.direct = true;
+        rec.v = number(vw[0], "decisions[].velocity");
+        rec.w = number(vw[1], "decisions[].velocity");
+      }
       f.decisions.push_back(std::move(rec));
     }
   }

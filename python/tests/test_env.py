@@ -185,6 +185,26 @@ def test_sentences_replay_socnav_run_byte_for_byte(frontal, tmp_path):
     assert env.trajectory_csv() == (out / "trajectory.csv").read_text()
 
 
+def test_velocities_replay_socnav_run_byte_for_byte(frontal, tmp_path):
+    """The (v, w) commands `socnav run --policy social-force` gave (episode.json's
+    decisions[].velocity), sent from Python as (v, w), give the same trajectory.csv."""
+    out = tmp_path / "run"
+    subprocess.run([str(BINARY / "socnav"), "run", str(FRONTAL), "--policy", "social-force",
+                    "--seed", "3", "--out", str(out)], check=True, capture_output=True)
+    decisions = json.loads((out / "episode.json").read_text())["decisions"]
+    assert decisions and all(d["plan_status"] == "direct" for d in decisions)
+    env = socnav.Env(frontal, seed=3, render=False)
+    env.reset()
+    for d in decisions:
+        v, w = d["velocity"]
+        _, _, terminated, truncated, info = env.step((v, w))
+        assert info["decision"]["plan_status"] == "direct"
+        if terminated or truncated:
+            break
+    assert terminated or truncated
+    assert env.trajectory_csv() == (out / "trajectory.csv").read_text()
+
+
 def test_render_top_down(frontal):
     env = socnav.Env(frontal, render=False)
     env.reset()

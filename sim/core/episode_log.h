@@ -36,6 +36,10 @@ struct DecisionRecord {
   std::string status;    // "ok", or why not (unparseable, planner timeout -> stop, ...);
                          // kDroppedDecision when one was still pending (never asked)
   std::string plan_status;
+  // A velocity-commanding policy's (v, w) (Decision::direct_velocity; plan_status "direct"), so
+  // that the episode can be replayed command for command (socnav.Env.step((v, w))).
+  bool direct = false;
+  double v = 0, w = 0;   // m/s, rad/s, before the robot's limits
   std::map<std::string, double> timings_ms;  // stage -> ms (not part of the deterministic log)
 };
 
