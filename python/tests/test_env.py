@@ -205,6 +205,31 @@ def test_velocities_replay_socnav_run_byte_for_byte(frontal, tmp_path):
     assert env.trajectory_csv() == (out / "trajectory.csv").read_text()
 
 
+def test_frames_equal_socnav_render(frontal, tmp_path):
+    """The Env's camera frame is socnav render's PNG, pixel for pixel: at reset, and after the
+    decisions socnav run made up to t = 2 s."""
+    from PIL import Image
+    run = tmp_path / "run"
+    subprocess.run([str(BINARY / "socnav"), "run", str(FRONTAL), "--policy", "goal-straight",
+                    "--seed", "3", "--out", str(run)], check=True, capture_output=True)
+    decisions = json.loads((run / "episode.json").read_text())["decisions"]
+    env = socnav.Env(frontal, seed=3)
+    obs, _ = env.reset()
+    frames = {0.0: obs["image"]}
+    for d in decisions[:4]:
+        obs = env.step(d["text"])[0]
+    frames[obs["t"]] = obs["image"]
+    assert sorted(frames) == [0.0, pytest.approx(2.0)]
+    for t, image in frames.items():
+        png = tmp_path / f"frame-{t:.1f}.png"
+        subprocess.run([str(BINARY / "socnav"), "render", str(FRONTAL), "--t", f"{t:.1f}",
+                        "--seed", "3", "--policy", "goal-straight", "--out", str(png)],
+                       check=True, capture_output=True)
+        expected = np.asarray(Image.open(png).convert("RGB"))
+        assert image.shape == expected.shape and image.std() > 0
+        assert np.array_equal(image, expected), f"t={t}: frames differ"
+
+
 def test_render_top_down(frontal):
     env = socnav.Env(frontal, render=False)
     env.reset()
