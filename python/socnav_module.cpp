@@ -19,6 +19,7 @@
 
 #include "agents/policies/baselines.h"
 #include "model/esocialnav.h"
+#include "render/ego_renderer.h"
 #include "render/topdown.h"
 #include "scenarios/library.h"
 #include "scenarios/suite.h"
@@ -519,6 +520,34 @@ class PyEnv {
       img = render::render_topdown(core_->episode().snapshot(), core_->scenario(), overlay, o);
     }
     return image_array(img);
+  }
+
+  // Depth (float32, m along the optical axis, +inf where nothing is hit) and instance ids
+  // (uint16: 0 background, 1 + person id for people, render/scene_geometry.h) of the current
+  // camera view, on request: the frame drawn again with both buffers, same camera and noise.
+  py::dict camera_images() const {
+    if (!core_->started()) throw std::logic_error("call reset() first");
+    if (!core_->config().render) throw std::logic_error("camera_images() needs render=True");
+    const sim::Snapshot snap = core_->episode().snapshot();
+    render::EgoOptions o;
+    o.depth = true;
+    o.ids = true;
+    o.noise_seed = cli::frame_noise_seed(core_->seed(), snap.t);
+    render::EgoFrame f;
+    {
+      py::gil_scoped_release release;
+      f = render::render_ego(snap, core_->scenario(), o);
+    }
+    const auto h = static_cast<py::ssize_t>(f.height()), w = static_cast<py::ssize_t>(f.width());
+    py::array_t<float> depth({h, w});
+    py::array_t<std::uint16_t> ids({h, w});
+    std::memcpy(depth.mutable_data(), f.depth.data(), f.depth.size() * sizeof(float));
+    std::memcpy(ids.mutable_data(), f.ids.data(), f.ids.size() * sizeof(std::uint16_t));
+    py::dict out;
+    out["image"] = image_array(f.rgb);
+    out["depth"] = depth;
+    out["ids"] = ids;
+    return out;
   }
 
   EnvCore& core() { return *core_; }
@@ -1035,6 +1064,8 @@ PYBIND11_MODULE(_socnav, m) {
       .def("reset", &PyEnv::reset, py::arg("seed") = py::none())
       .def("step", &PyEnv::step, py::arg("action"))
       .def("render_topdown", &PyEnv::render_topdown, py::arg("size") = 384, py::arg("extent") = 16.0)
+      .def("camera_images", &PyEnv::camera_images,
+           "Depth (m) and instance ids of the current camera view, beside its image.")
       .def("spaces", [](PyEnv& e) {
         return space_description(e.core().scenario(), e.core().config().render);
       })

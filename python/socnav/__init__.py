@@ -83,6 +83,12 @@ class Env(_EnvBase):
         """The top-down view (map, people, robot, plan, last answer) as HxWx3 uint8."""
         return self._env.render_topdown(size, extent)
 
+    def camera_images(self):
+        """The current camera view on request: ``{"image": HxWx3 uint8 (the observed frame),
+        "depth": HxW float32 (m along the optical axis, inf where nothing is hit), "ids": HxW
+        uint16 (0 background, 1 + person id for people)}``. Draws the frame once more."""
+        return self._env.camera_images()
+
     def trajectory_csv(self):
         return self._env.trajectory_csv()
 

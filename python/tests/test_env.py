@@ -230,6 +230,29 @@ def test_frames_equal_socnav_render(frontal, tmp_path):
         assert np.array_equal(image, expected), f"t={t}: frames differ"
 
 
+def test_camera_images_depth_and_ids(frontal):
+    """Depth and instance ids on request: the same view as the observed frame, the person of
+    frontal_approach in it with a depth near their distance, nothing else but the background
+    and the map."""
+    env = socnav.Env(frontal, seed=0, camera={"width": 192, "height": 144})
+    obs, _ = env.reset()
+    extra = env.camera_images()
+    assert np.array_equal(extra["image"], obs["image"])
+    depth, ids = extra["depth"], extra["ids"]
+    assert depth.shape == ids.shape == (144, 192)
+    assert depth.dtype == np.float32 and ids.dtype == np.uint16
+    person = ids == 1  # 1 + person id 0
+    assert person.sum() > 10
+    robot = obs["robot"][:2]
+    distance = np.linalg.norm(obs["privileged"]["people"][0][:2] - robot)
+    assert np.all(depth[person] > 0.5 * distance) and np.all(depth[person] < distance + 1.0)
+    assert np.isfinite(depth[ids != 0]).all()
+    blind = socnav.Env(frontal, render=False)
+    blind.reset()
+    with pytest.raises(RuntimeError, match="render=True"):
+        blind.camera_images()
+
+
 def test_render_top_down(frontal):
     env = socnav.Env(frontal, render=False)
     env.reset()
