@@ -163,8 +163,10 @@ sim::Image image_from_array(py::array_t<std::uint8_t, py::array::c_style | py::a
   return img;
 }
 
-// The observation dict of Env, VectorEnv (batched) and Python sweep policies.
-py::dict make_obs(const sim::Snapshot& s, const scenarios::Scenario& sc, const sim::Image* frame) {
+// The observation dict of Env, VectorEnv (batched) and Python sweep policies. `perceived`: what
+// the robot's detector reports (robot.perception), given to sweep policies as obs["people"].
+py::dict make_obs(const sim::Snapshot& s, const scenarios::Scenario& sc, const sim::Image* frame,
+                  const sim::Snapshot* perceived = nullptr) {
   py::dict obs;
   if (frame && !frame->empty()) obs["image"] = image_array(*frame);
   py::array_t<double> robot(kRobotFields), goal(2);
@@ -176,6 +178,7 @@ py::dict make_obs(const sim::Snapshot& s, const scenarios::Scenario& sc, const s
   py::dict privileged;
   privileged["people"] = people_array(s);
   obs["privileged"] = privileged;
+  if (perceived) obs["people"] = people_array(*perceived);
   return obs;
 }
 
@@ -764,7 +767,9 @@ class PythonPolicy : public agents::Policy {
   agents::Decision decide(const agents::Observation& o) override {
     py::gil_scoped_acquire gil;
     try {
-      py::dict obs = make_obs(o.snapshot, o.scenario, o.image);
+      const bool sensed = o.privileged && !o.scenario.robot.perception.privileged;
+      py::dict obs = make_obs(sensed ? *o.privileged : o.snapshot, o.scenario, o.image,
+                              sensed ? &o.snapshot : nullptr);
       py::object action = py::handle(fn_)(obs);
       return decision_from_action(action, o.scenario);
     } catch (py::error_already_set& e) {

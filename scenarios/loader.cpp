@@ -104,10 +104,32 @@ CameraSpec parse_camera(const Value& v) {
   return c;
 }
 
+// robot.perception: privileged | {field_of_view, range, occlusion, miss_rate, position_noise,
+// velocity_noise, id_switch_rate} (a map is the sensor model, its keys defaulting as below).
+PerceptionSpec parse_perception(const Value& v) {
+  PerceptionSpec p;
+  if (v.is_scalar()) {
+    if (v.as_string() != "privileged") v.fail("expected 'privileged' or a map of sensor settings");
+    return p;
+  }
+  if (!v.is_map()) v.fail("expected 'privileged' or a map of sensor settings");
+  v.check_keys({"field_of_view", "range", "occlusion", "miss_rate", "position_noise",
+                "velocity_noise", "id_switch_rate"});
+  p.privileged = false;
+  p.field_of_view = v.number("field_of_view", p.field_of_view, 0, 2 * M_PI);
+  p.range = v.number("range", p.range, 0.1, 1000);
+  p.occlusion = v.boolean("occlusion", p.occlusion);
+  p.miss_rate = v.number("miss_rate", p.miss_rate, 0, 1);
+  p.position_noise = v.number("position_noise", p.position_noise, 0, 5);
+  p.velocity_noise = v.number("velocity_noise", p.velocity_noise, 0, 5);
+  p.id_switch_rate = v.number("id_switch_rate", p.id_switch_rate, 0, 1);
+  return p;
+}
+
 RobotSpec parse_robot(const Value& v) {
   RobotSpec r;
   v.check_keys({"start", "goal", "goal_radius", "radius", "max_speed", "max_angular_speed",
-                "max_acceleration", "max_angular_acceleration", "camera"});
+                "max_acceleration", "max_angular_acceleration", "camera", "perception"});
   r.start = parse_pose(v.required("start"));
   r.goal = v.required("goal").as_point();
   r.goal_radius = v.number("goal_radius", r.goal_radius, 0.01, 10);
@@ -118,6 +140,7 @@ RobotSpec parse_robot(const Value& v) {
   r.max_angular_acceleration =
       v.number("max_angular_acceleration", r.max_angular_acceleration, 0.01, 50);
   if (const Value* cam = v.find("camera")) r.camera = parse_camera(*cam);
+  if (const Value* p = v.find("perception")) r.perception = parse_perception(*p);
   return r;
 }
 

@@ -76,6 +76,19 @@ Value latency(const LatencySpec& l) {
   return text("none");
 }
 
+Value perception(const PerceptionSpec& p) {
+  if (p.privileged) return text("privileged");
+  MapBuilder b;
+  b.add("field_of_view", number(p.field_of_view))
+      .add("range", number(p.range))
+      .add("occlusion", boolean(p.occlusion))
+      .add("miss_rate", number(p.miss_rate))
+      .add("position_noise", number(p.position_noise))
+      .add("velocity_noise", number(p.velocity_noise))
+      .add("id_switch_rate", number(p.id_switch_rate));
+  return b.v;
+}
+
 Value policy(const PolicySpec& p) {
   Value v = component("name", p.name, p.params);
   v.map.emplace_back("latency", latency(p.latency));
@@ -137,6 +150,9 @@ Value scenario_to_value(const Scenario& s) {
       .add("max_acceleration", number(r.max_acceleration))
       .add("max_angular_acceleration", number(r.max_angular_acceleration))
       .add("camera", camera.v);
+  // Written only when set, so that the documents (and config hashes) of every scenario from
+  // before the perception stage stay as they were.
+  if (!r.perception.privileged) robot.add("perception", perception(r.perception));
 
   std::vector<Value> people;
   for (const auto& p : s.crowd.people) {

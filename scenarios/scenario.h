@@ -23,6 +23,19 @@ struct CameraSpec {
   bool noise = false;            // seeded sensor noise and exposure jitter
 };
 
+// What the robot's people detector hands to policies and the planner (robot.perception,
+// docs/perception.md). Privileged (the default) passes the true state through unchanged.
+struct PerceptionSpec {
+  bool privileged = true;
+  double field_of_view = 0;    // rad; 0: the camera's hfov; 2*pi: all round
+  double range = 12;           // m
+  bool occlusion = true;       // walls and nearer bodies hide people
+  double miss_rate = 0;        // chance a person in view goes undetected, per decision
+  double position_noise = 0;   // m, standard deviation per axis
+  double velocity_noise = 0;   // m/s, standard deviation per axis
+  double id_switch_rate = 0;   // chance a detected person's track id changes, per decision
+};
+
 struct RobotSpec {
   sim::Pose2 start;
   sim::Vec2 goal{0, 0};
@@ -33,6 +46,7 @@ struct RobotSpec {
   double max_acceleration = 1.0;          // m/s^2
   double max_angular_acceleration = 3.0;  // rad/s^2
   CameraSpec camera;
+  PerceptionSpec perception;
 };
 
 // A behaviour or model block as written in YAML; its own module (agents/) interprets and

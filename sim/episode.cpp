@@ -56,6 +56,8 @@ Episode::Episode(const scenarios::Scenario& scenario, const RunOptions& options)
                 ? options.make_policy()
                 : agents::make_policy(policy_name_, scenario.policy, scenario, policy_options);
   planner_ = agents::make_planner(options.planner);
+  if (!scenario.robot.perception.privileged)
+    perception_ = std::make_unique<agents::PeopleDetector>(scenario.robot.perception, options.seed);
   if (policy_->needs_image() && !options.render_frame) {
     throw std::runtime_error("policy '" + policy_name_ + "' needs camera frames but no renderer "
                              "is available");
@@ -71,6 +73,15 @@ Snapshot Episode::snapshot() const {
   s.people = people_;
   s.attributes = crowd_->attributes();
   return s;
+}
+
+const Snapshot& Episode::perceived(const Snapshot& truth) {
+  // Cached per step: the policy and a plan made at the same step see the same detections.
+  if (perceived_step_ != step_index_) {
+    timed("perception", [&] { perceived_ = perception_->perceive(truth, scenario_, step_index_); });
+    perceived_step_ = step_index_;
+  }
+  return perceived_;
 }
 
 bool Episode::decision_due() const { return !done() && step_index_ >= next_decision_step_; }
@@ -96,7 +107,8 @@ void Episode::decide() {
     return;
   }
   Snapshot snap = snapshot();
-  agents::Observation obs{snap, scenario_, frame_.empty() ? nullptr : &frame_};
+  const Snapshot& seen = perception_ ? perceived(snap) : snap;
+  agents::Observation obs{seen, scenario_, frame_.empty() ? nullptr : &frame_, &snap};
   agents::Decision decision;
   auto start = Clock::now();
   timed("policy", [&] { decision = policy_->decide(obs); });
@@ -149,14 +161,17 @@ void Episode::execute(agents::Decision decision, size_t record, const Snapshot& 
     req.goal_radius = scenario_.robot.goal_radius;
     req.action = last_decision_.action;
     req.map = &scenario_.map;
-    for (size_t i = 0; i < people_.size(); ++i) {
-      if (!people_[i].active) continue;
-      const PersonAttributes& at = crowd_->attributes()[i];
+    // The people as the robot perceives them now (the true state unless robot.perception).
+    const Snapshot now = snapshot();
+    const Snapshot& seen = perception_ ? perceived(now) : now;
+    for (size_t i = 0; i < seen.people.size(); ++i) {
+      if (!seen.people[i].active) continue;
+      const PersonAttributes& at = seen.attributes[i];
       agents::PredictedPerson p;
-      p.position = people_[i].position;
-      p.velocity = people_[i].velocity;
+      p.position = seen.people[i].position;
+      p.velocity = seen.people[i].velocity;
       p.radius = at.radius;
-      p.id = people_[i].id;
+      p.id = seen.people[i].id;
       p.description = at.shirt_name + " shirt " + at.trousers_name + " trousers" +
                       (at.hat ? " hat" : "") + (at.bag ? " bag" : "");
       req.people.push_back(p);

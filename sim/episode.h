@@ -12,6 +12,7 @@
 #include <string>
 
 #include "agents/crowd/crowd.h"
+#include "agents/perception/perception.h"
 #include "agents/planning/planner.h"
 #include "agents/policies/policy.h"
 #include "agents/robot/unicycle.h"
@@ -82,6 +83,7 @@ class Episode {
   void stage_pending_decision();
   void execute(agents::Decision decision, size_t record, const Snapshot& snap, const Image& frame);
   double latency_of(const agents::Decision& d, double policy_ms) const;
+  const Snapshot& perceived(const Snapshot& truth);
   void stage_terminate();
 
   const scenarios::Scenario& scenario_;
@@ -96,6 +98,9 @@ class Episode {
   std::unique_ptr<agents::Crowd> crowd_;
   std::unique_ptr<agents::Policy> policy_;
   std::unique_ptr<agents::Planner> planner_;
+  std::unique_ptr<agents::PeopleDetector> perception_;  // null: privileged (the true state)
+  Snapshot perceived_;
+  long perceived_step_ = -1;
   agents::TrajectoryTracker tracker_;
   agents::RobotLimits limits_;
   agents::Trajectory trajectory_;

@@ -68,6 +68,16 @@ nlohmann::json episode_summary(const scenarios::Scenario& scenario, const RunOpt
                 {"goal", {r.goal.x(), r.goal.y()}},
                 {"goal_radius", r.goal_radius},
                 {"max_speed", r.max_speed}};
+  // Which perception the policies and the planner had (the metrics always use the true state).
+  const auto& pc = r.perception;
+  j["perception"] = pc.privileged ? nlohmann::json("privileged")
+                                  : nlohmann::json{{"field_of_view", pc.field_of_view},
+                                                   {"range", pc.range},
+                                                   {"occlusion", pc.occlusion},
+                                                   {"miss_rate", pc.miss_rate},
+                                                   {"position_noise", pc.position_noise},
+                                                   {"velocity_noise", pc.velocity_noise},
+                                                   {"id_switch_rate", pc.id_switch_rate}};
   nlohmann::json walls = nlohmann::json::array();
   for (const auto& seg : scenario.map.collision_segments())
     walls.push_back({seg.a.x(), seg.a.y(), seg.b.x(), seg.b.y()});

@@ -15,7 +15,9 @@ std::vector<VisiblePerson> visible_by_geometry(const Snapshot& snapshot,
                                                const VisibilityOptions& options) {
   const Pose2& pose = snapshot.robot.pose;
   const Vec2 eye = pose.position();
-  const double half_fov = 0.5 * scenario.robot.camera.hfov;
+  const double half_fov =
+      0.5 * (options.field_of_view > 0 ? options.field_of_view : scenario.robot.camera.hfov);
+  const bool all_round = half_fov >= M_PI - 1e-9;
   std::vector<VisiblePerson> out;
   for (size_t i = 0; i < snapshot.people.size(); ++i) {
     const PersonState& p = snapshot.people[i];
@@ -26,10 +28,10 @@ std::vector<VisiblePerson> visible_by_geometry(const Snapshot& snapshot,
     const double radius = snapshot.attributes[i].radius;
     const double bearing = wrap_angle(std::atan2(rel.y(), rel.x()) - pose.theta);
     const double angular_radius = std::asin(std::min(1.0, radius / distance));
-    if (std::abs(bearing) > half_fov + angular_radius) continue;
-    if (!sim::line_of_sight(eye, p.position, scenario.map)) continue;
+    if (!all_round && std::abs(bearing) > half_fov + angular_radius) continue;
+    if (options.occlusion && !sim::line_of_sight(eye, p.position, scenario.map)) continue;
     bool occluded = false;
-    for (size_t j = 0; j < snapshot.people.size() && !occluded; ++j) {
+    for (size_t j = 0; j < snapshot.people.size() && options.occlusion && !occluded; ++j) {
       const PersonState& q = snapshot.people[j];
       if (j == i || !q.active) continue;
       const Vec2 qrel = q.position - eye;

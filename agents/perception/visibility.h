@@ -20,6 +20,8 @@ struct VisiblePerson {
 struct VisibilityOptions {
   double max_range = 12.0;  // m, farther people are not described (too small to recognise)
   int min_pixels = 40;      // id image: fewer pixels than this is not "visible" (a sliver)
+  double field_of_view = 0; // rad; 0: the camera's hfov; 2*pi or more: all round
+  bool occlusion = true;    // false: walls and bodies hide nobody
 };
 
 // People inside the camera's horizontal field of view (centre within hfov/2 plus the body's

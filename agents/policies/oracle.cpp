@@ -223,7 +223,8 @@ OracleChoice OracleScorer::choose(const sim::Snapshot& snap, const scenarios::Sc
   std::vector<bool> seen(snap.people.size(), !impl_->config.observable);
   if (impl_->config.observable)
     for (const VisiblePerson& v : visible_by_geometry(snap, s))
-      if (v.id >= 0 && v.id < static_cast<int>(seen.size())) seen[v.id] = true;
+      for (size_t i = 0; i < snap.people.size(); ++i)
+        if (snap.people[i].id == v.id) seen[i] = true;
   std::vector<Person> people;
   for (size_t i = 0; i < snap.people.size(); ++i) {
     const auto& p = snap.people[i];

@@ -17,9 +17,15 @@
 namespace socnav::agents {
 
 struct Observation {
-  const sim::Snapshot& snapshot;          // true state (privileged; baselines may use it)
+  // The state as the robot perceives it (robot.perception, agents/perception/perception.h): the
+  // true state unless the scenario sets a sensor model, then the detected people only, with
+  // noise and track ids. Baselines and the oracle read this.
+  const sim::Snapshot& snapshot;
   const scenarios::Scenario& scenario;    // map, goal, limits
   const sim::Image* image = nullptr;      // egocentric frame, when the policy asked for one
+  // PRIVILEGED: the true state, whatever the perception setting (null: same as `snapshot`). A
+  // policy that reads it uses what no real robot knows.
+  const sim::Snapshot* privileged = nullptr;
 };
 
 struct Decision {

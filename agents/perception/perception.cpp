@@ -1,0 +1,48 @@
+#include "agents/perception/perception.h"
+
+#include <cmath>
+
+#include "agents/perception/visibility.h"
+#include "sim/core/rng.h"
+
+namespace socnav::agents {
+
+PeopleDetector::PeopleDetector(const scenarios::PerceptionSpec& spec, std::uint64_t seed)
+    : spec_(spec), seed_(sim::derive_seed(seed, "perception")) {}
+
+sim::Snapshot PeopleDetector::perceive(const sim::Snapshot& truth, const scenarios::Scenario& scenario,
+                                   long step) {
+  if (spec_.privileged) return truth;
+  if (track_.size() < truth.people.size()) track_.resize(truth.people.size(), -1);
+  VisibilityOptions view;
+  view.max_range = spec_.range;
+  view.field_of_view = spec_.field_of_view;
+  view.occlusion = spec_.occlusion;
+  std::vector<bool> in_view(truth.people.size(), false);
+  for (const VisiblePerson& v : visible_by_geometry(truth, scenario, view))
+    for (size_t i = 0; i < truth.people.size(); ++i)
+      if (truth.people[i].id == v.id) in_view[i] = true;
+
+  sim::Snapshot out = truth;
+  out.people.clear();
+  out.attributes.clear();
+  // One generator per decision, and a fixed number of draws per person, so one person's
+  // detection never shifts another's noise.
+  sim::Rng rng(seed_ + static_cast<std::uint64_t>(step) * 0x9e3779b97f4a7c15ULL);
+  for (size_t i = 0; i < truth.people.size(); ++i) {
+    const double miss = rng.uniform(), switch_draw = rng.uniform();
+    const double nx = rng.normal(), ny = rng.normal(), nvx = rng.normal(), nvy = rng.normal();
+    if (!truth.people[i].active || !in_view[i] || miss < spec_.miss_rate) continue;
+    if (track_[i] < 0 || switch_draw < spec_.id_switch_rate) track_[i] = next_track_++;
+    sim::PersonState p = truth.people[i];
+    p.id = track_[i];
+    p.position += sim::Vec2(nx, ny) * spec_.position_noise;
+    p.velocity += sim::Vec2(nvx, nvy) * spec_.velocity_noise;
+    out.people.push_back(p);
+    out.attributes.push_back(i < truth.attributes.size() ? truth.attributes[i]
+                                                         : sim::PersonAttributes{});
+  }
+  return out;
+}
+
+}  // namespace socnav::agents
