@@ -84,8 +84,11 @@ int resolve_target(const std::string& target, Maneuver maneuver, const PlanReque
     for (const auto& w : words)
       if (!kStop.count(w) && std::find(desc.begin(), desc.end(), w) != desc.end()) score -= 50;
     if (maneuver == Maneuver::kFollow) {
-      // The person to follow: ahead along the route, walking the same way.
-      if (!behind && rel.dot(route_direction) <= 0) score += 100;
+      // The person to follow: ahead along the route, walking the same way. Nobody is followed
+      // from in front (unless "behind" is said): with only people behind, follow drives on
+      // slowly, as with nobody (it used to pick them and hold at the "follow spot" behind the
+      // robot, short of the goal until the time limit).
+      if (!behind && rel.dot(route_direction) <= 0) continue;
       if (p.velocity.dot(route_direction) < 0.1) score += 20;
     } else if (maneuver == Maneuver::kYield) {
       // The person to yield to: the one closing in.
@@ -144,11 +147,16 @@ ManeuverGoal shape_maneuver(const PlanRequest& r, const RouteField* route,
     case Maneuver::kVeerRight: {
       double side = r.action.maneuver == Maneuver::kVeerLeft ? 1.0 : -1.0;
       sim::Vec2 normal(-dir.y(), dir.x());
-      sim::Vec2 base = route ? route->lookahead(pos, std::min(look, cfg.veer_reach))
-                             : sim::Vec2(pos + std::min(look, cfg.veer_reach) * dir);
+      const double reach = std::min(look, cfg.veer_reach);
+      sim::Vec2 base = route ? route->lookahead(pos, reach)
+                             : (to_goal.norm() <= reach ? r.goal : sim::Vec2(pos + reach * dir));
       sim::Vec2 pick = base;
+      // The shift keeps the veer's angle (about 22 degrees at the full reach) when the route
+      // point is nearer, as it is at the goal: a fixed 1 m beside a goal 0.5 m away made every
+      // veer circle round the goal instead of reaching it.
+      const double offset = cfg.veer_offset * std::min(1.0, (base - pos).norm() / reach);
       for (double f : {1.0, 0.75, 0.5, 0.25}) {
-        sim::Vec2 c = base + side * f * cfg.veer_offset * normal;
+        sim::Vec2 c = base + side * f * offset * normal;
         if (walls.point_free(c, keep)) {
           pick = c;
           break;

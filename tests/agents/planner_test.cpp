@@ -289,6 +289,32 @@ TEST(Maneuver, TargetsResolveBySideAndDescription) {
   EXPECT_NE(resolve_target("", Maneuver::kFollow, r, dir), 2);  // follows someone ahead
   r.people.clear();
   EXPECT_EQ(resolve_target("the person on the left", Maneuver::kFollow, r, dir), -1);
+  // With only someone behind, nobody is followed (follow drives on slowly) unless asked for.
+  r.people = {{{-1.0, 0.0}, {0.5, 0}, 0.25, 2, "green shirt black trousers"}};
+  EXPECT_EQ(resolve_target("", Maneuver::kFollow, r, dir), -1);
+  EXPECT_EQ(resolve_target("the person behind", Maneuver::kFollow, r, dir), 0);
+  ManeuverGoal g = shape_maneuver(r, nullptr);
+  EXPECT_EQ(g.kind, ManeuverGoal::Kind::kDrive);
+  EXPECT_GT(g.subgoal.x(), r.robot.pose.x + 0.5);
+}
+
+// Near the goal a veer keeps its angle: its sub-goal is shifted in proportion to the distance,
+// so it ends within reach of the goal instead of 1 m beside it (the robot used to circle the
+// goal of circular_crossing, saying "veer right").
+TEST(Maneuver, VeerNearTheGoalStillEndsAtTheGoal) {
+  auto map = corridor();
+  PlanRequest r = request(map, {Maneuver::kVeerRight, Speed::kModerate, ""});
+  RouteField route(map, r.goal, 0.35, {r.robot.pose.position()});
+  for (const RouteField* field : {static_cast<const RouteField*>(&route), static_cast<const RouteField*>(nullptr)}) {
+    r.robot.pose = {1.0, 0.0, 0.0};
+    ManeuverGoal far = shape_maneuver(r, field);  // 2.2 m ahead (the look-ahead), 1 m right
+    EXPECT_NEAR(far.subgoal.x(), 3.2, 1e-6);
+    EXPECT_NEAR(far.subgoal.y(), -1.0, 1e-6);
+    r.robot.pose = {12.5, 0.0, 0.0};  // the goal 0.5 m ahead: 0.5 / 2.2 of the shift
+    ManeuverGoal near = shape_maneuver(r, field);
+    EXPECT_NEAR(near.subgoal.y(), -0.5 / 2.2, 1e-6);
+    EXPECT_LT((near.subgoal - r.goal).norm(), r.goal_radius);
+  }
 }
 
 }  // namespace
