@@ -197,6 +197,58 @@ std::string bar_chart_png(const std::string& title, const std::string& y_label,
   return c.png();
 }
 
+std::string line_chart_png(const std::string& title, const std::string& x_label,
+                           const std::string& y_label, const std::vector<double>& xs,
+                           const std::vector<BarSeries>& series) {
+  const int w = 600, h = 340;
+  Canvas c(w, h);
+  const double left = 64, right = w - 170, top = 36, bottom = h - 56;
+  double lo = 0, hi = 0;
+  for (const auto& s : series)
+    for (size_t i = 0; i < xs.size(); ++i)
+      for (double v : {s.value[i], s.lo[i], s.hi[i]})
+        if (std::isfinite(v)) {
+          lo = std::min(lo, v);
+          hi = std::max(hi, v);
+        }
+  if (hi == lo) hi = lo + 1;
+  hi += 0.05 * (hi - lo);
+  c.colour({0.1, 0.1, 0.1});
+  c.text(left, 22, title, 14);
+  YAxis ax = draw_y_axis(c, left, right, top, bottom, lo, hi, y_label);
+  const double x_lo = xs.empty() ? 0 : xs.front(), x_hi = xs.empty() ? 1 : xs.back();
+  const double pad = 12;
+  auto px = [&](double x) {
+    return x_hi > x_lo ? left + pad + (x - x_lo) / (x_hi - x_lo) * (right - left - 2 * pad)
+                       : (left + right) / 2;
+  };
+  c.colour({0.2, 0.2, 0.2});
+  for (double x : xs) {
+    c.line(px(x), bottom, px(x), bottom + 4);
+    c.text(px(x), bottom + 16, short_number(x), 10, Align::kCentre);
+  }
+  c.text((left + right) / 2, bottom + 36, x_label, 11, Align::kCentre);
+  for (size_t s = 0; s < series.size(); ++s) {
+    // A small sideways shift per series keeps overlapping error bars apart.
+    const double shift = (static_cast<double>(s) - 0.5 * (series.size() - 1)) * 3.0;
+    for (size_t i = 0; i < xs.size(); ++i) {
+      const double v = series[s].value[i];
+      if (!std::isfinite(v)) continue;
+      const double x = px(xs[i]) + shift;
+      c.colour(colour(s));
+      if (i + 1 < xs.size() && std::isfinite(series[s].value[i + 1]))
+        c.line(x, ax.px(v), px(xs[i + 1]) + shift, ax.px(series[s].value[i + 1]), 2.0);
+      c.rect(x - 3, ax.px(v) - 3, 6, 6);
+      if (std::isfinite(series[s].lo[i]) && std::isfinite(series[s].hi[i]))
+        c.line(x, ax.px(series[s].lo[i]), x, ax.px(series[s].hi[i]), 1.0);
+    }
+  }
+  std::vector<std::string> names;
+  for (const auto& s : series) names.push_back(s.name);
+  legend(c, right + 16, top + 10, names);
+  return c.png();
+}
+
 std::string histogram_png(const std::string& title, const std::string& x_label,
                           const std::vector<HistogramSeries>& series) {
   const int w = 560, h = 320;

@@ -18,6 +18,12 @@ std::string bar_chart_png(const std::string& title, const std::string& y_label,
                           const std::vector<std::string>& categories,
                           const std::vector<BarSeries>& series);
 
+// One line per series over numeric x values (xs ascending), with error bars [lo, hi]; NaN
+// points are left out and break the line.
+std::string line_chart_png(const std::string& title, const std::string& x_label,
+                           const std::string& y_label, const std::vector<double>& xs,
+                           const std::vector<BarSeries>& series);
+
 // Overlaid step histograms, one per series, on shared bins.
 struct HistogramSeries {
   std::string name;

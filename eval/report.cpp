@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <map>
 #include <set>
 #include <stdexcept>
@@ -11,6 +12,7 @@
 #include "eval/aggregate.h"
 #include "eval/compare.h"
 #include "eval/plots.h"
+#include "eval/stats.h"
 
 namespace socnav::eval {
 namespace {
@@ -196,6 +198,66 @@ std::string section_heatmaps(const ResultSet& r) {
   return "<h2>Success and collision over vary: parameters</h2>\n" + out;
 }
 
+// The numeric vary: axes of the sweep: parameter -> its values, ascending (at least two, every
+// value a number).
+std::map<std::string, std::vector<double>> numeric_axes(const ResultSet& r) {
+  std::map<std::string, std::set<double>> values;
+  std::set<std::string> not_numeric;
+  for (const auto& e : r.episodes) {
+    if (e.variation.empty()) continue;
+    for (const auto& [key, text] : parse_variation(e.variation)) {
+      char* end = nullptr;
+      const double x = std::strtod(text.c_str(), &end);
+      if (text.empty() || end != text.c_str() + text.size() || !std::isfinite(x))
+        not_numeric.insert(key);
+      else
+        values[key].insert(x);
+    }
+  }
+  std::map<std::string, std::vector<double>> out;
+  for (const auto& [key, xs] : values)
+    if (!not_numeric.count(key) && xs.size() >= 2) out[key] = {xs.begin(), xs.end()};
+  return out;
+}
+
+// Per numeric vary: axis, each metric against the axis value, one line per policy: the mean
+// over every scenario, seed and other parameter at that value (rates with Wilson intervals,
+// other metrics with bootstrap intervals).
+std::string section_axes(const ResultSet& r, const std::vector<std::string>& metrics) {
+  std::string out;
+  const auto rates = std::set<std::string>{"success", "collision", "timeout"};
+  for (const auto& [axis, xs] : numeric_axes(r)) {
+    for (const auto& m : metrics) {
+      std::vector<BarSeries> series;
+      for (const auto& p : r.policies()) {
+        BarSeries s{p, {}, {}, {}};
+        for (double x : xs) {
+          std::vector<double> values;
+          for (const auto& e : r.episodes) {
+            if (!e.ok() || e.policy != p) continue;
+            for (const auto& [key, text] : parse_variation(e.variation))
+              if (key == axis && std::strtod(text.c_str(), nullptr) == x) {
+                const double v = metric(e.metrics, m);
+                if (std::isfinite(v)) values.push_back(v);
+              }
+          }
+          const Interval ci = rates.count(m) ? wilson_interval(values)
+                                             : bootstrap_mean_ci(values, 0);
+          s.value.push_back(ci.mean);
+          s.lo.push_back(ci.lo);
+          s.hi.push_back(ci.hi);
+        }
+        series.push_back(s);
+      }
+      const std::string title = m + " against " + axis + " (mean, 95% interval)";
+      out += img(line_chart_png(title, axis, unit_label(r, m), xs, series), title);
+    }
+  }
+  if (out.empty()) return "";
+  return "<h2>Metrics against each vary: axis</h2>\n<p class=note>All scenarios, seeds and other "
+         "parameters pooled at each value of the axis.</p>\n" + out;
+}
+
 std::string section_trajectories(const ResultSet& r, const ReportOptions& o) {
   std::string out = "<h2>Trajectories</h2>\n<p class=note>One seed per scenario (the first "
                     "stored); every policy's robot path in colour, that seed's people in grey "
@@ -283,6 +345,8 @@ std::string report_html(const ResultSet& r, const ReportOptions& o) {
   html += section_failed(r);
   html += section_bars(r, bars);
   html += section_distributions(r, dists);
+  html += section_axes(r, present(r, {"success", "collision", "timeout", "spl",
+                                      "min_distance_to_people"}, 5));
   html += section_heatmaps(r);
   html += section_trajectories(r, o);
   html += "</body></html>\n";

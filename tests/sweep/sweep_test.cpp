@@ -428,6 +428,10 @@ TEST(Report, RendersEveryPolicyWithEmbeddedPlots) {
   std::string vhtml = eval::report_html(rv, {});
   EXPECT_NE(vhtml.find("success rate over variations"), std::string::npos);
   EXPECT_NE(vhtml.find("collision rate over variations"), std::string::npos);
+  // ... and, the axis being numeric, each metric drawn against it; none without an axis.
+  EXPECT_NE(vhtml.find("success against robot.max_speed"), std::string::npos);
+  EXPECT_NE(vhtml.find("spl against robot.max_speed"), std::string::npos);
+  EXPECT_EQ(html.find("Metrics against each vary: axis"), std::string::npos);
 }
 
 TEST(Cli, SweepCompareRegressReportAndBadInput) {
