@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <utility>
 
 namespace socnav::eval {
 namespace {
@@ -138,6 +139,20 @@ YAxis draw_y_axis(Canvas& c, double left, double right, double top, double botto
   return ax;
 }
 
+// The y range of bar or line series over their first n points, 0 included, 5% headroom.
+std::pair<double, double> value_range(const std::vector<BarSeries>& series, size_t n) {
+  double lo = 0, hi = 0;
+  for (const auto& s : series)
+    for (size_t i = 0; i < n; ++i)
+      for (double v : {s.value[i], s.lo[i], s.hi[i]})
+        if (std::isfinite(v)) {
+          lo = std::min(lo, v);
+          hi = std::max(hi, v);
+        }
+  if (hi == lo) hi = lo + 1;
+  return {lo, hi + 0.05 * (hi - lo)};
+}
+
 }  // namespace
 
 std::string series_colour_hex(size_t i) {
@@ -156,16 +171,7 @@ std::string bar_chart_png(const std::string& title, const std::string& y_label,
   const int h = 380;
   Canvas c(w, h);
   const double left = 64, right = w - 170, top = 36, bottom = h - 120;
-  double lo = 0, hi = 0;
-  for (const auto& s : series)
-    for (size_t i = 0; i < categories.size(); ++i)
-      for (double v : {s.value[i], s.lo[i], s.hi[i]})
-        if (std::isfinite(v)) {
-          lo = std::min(lo, v);
-          hi = std::max(hi, v);
-        }
-  if (hi == lo) hi = lo + 1;
-  hi += 0.05 * (hi - lo);
+  const auto [lo, hi] = value_range(series, categories.size());
   c.colour({0.1, 0.1, 0.1});
   c.text(left, 22, title, 14);
   YAxis ax = draw_y_axis(c, left, right, top, bottom, lo, hi, y_label);
@@ -203,16 +209,7 @@ std::string line_chart_png(const std::string& title, const std::string& x_label,
   const int w = 600, h = 340;
   Canvas c(w, h);
   const double left = 64, right = w - 170, top = 36, bottom = h - 56;
-  double lo = 0, hi = 0;
-  for (const auto& s : series)
-    for (size_t i = 0; i < xs.size(); ++i)
-      for (double v : {s.value[i], s.lo[i], s.hi[i]})
-        if (std::isfinite(v)) {
-          lo = std::min(lo, v);
-          hi = std::max(hi, v);
-        }
-  if (hi == lo) hi = lo + 1;
-  hi += 0.05 * (hi - lo);
+  const auto [lo, hi] = value_range(series, xs.size());
   c.colour({0.1, 0.1, 0.1});
   c.text(left, 22, title, 14);
   YAxis ax = draw_y_axis(c, left, right, top, bottom, lo, hi, y_label);
