@@ -2,7 +2,9 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <fstream>
+#include <iterator>
 #include <set>
 #include <sstream>
 
@@ -161,12 +163,15 @@ TrainConfig parse_train_config(const std::string& yaml, const std::string& name)
     read_int(m, "vision_feature_layer", s.vision_feature_layer, -64, 64);
     if (m.has("observation")) {
       Node o = m.child("observation");
-      if (!o.node.IsSequence()) o.fail("expected a list of observation kinds (route, speed)");
+      if (!o.node.IsSequence()) o.fail("expected a list of observation kinds (route, speed, people)");
       for (size_t i = 0; i < o.node.size(); ++i) {
         const Node k{o.node[i], o.path + "[" + std::to_string(i) + "]", o.file};
-        // The kinds agents/planning/route_words.h writes (model/ may not depend on agents).
+        // The kinds agents/planning/route_words.h writes (model/ may not depend on agents;
+        // tests/train checks the two lists agree).
         const std::string kind = k.scalar<std::string>("an observation kind");
-        if (kind != "route" && kind != "speed") k.fail("expected route or speed, got '" + kind + "'");
+        if (std::find(std::begin(kTrainObservationKinds), std::end(kTrainObservationKinds), kind) ==
+            std::end(kTrainObservationKinds))
+          k.fail("expected route, speed or people, got '" + kind + "'");
         for (const auto& seen : s.observation)
           if (seen == kind) k.fail("'" + kind + "' is listed twice");
         s.observation.push_back(kind);

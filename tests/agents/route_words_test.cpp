@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "agents/planning/route_words.h"
+#include "model/train/train_config.h"
 
 namespace socnav::agents {
 namespace {
@@ -78,6 +79,9 @@ TEST(RouteWords, SpeedAndKinds) {
   EXPECT_THROW(check_observation_kinds({"route", "smell"}), std::invalid_argument);
   EXPECT_THROW(check_observation_kinds({"route", "route"}), std::invalid_argument);
   EXPECT_NO_THROW(check_observation_kinds(observation_kinds()));
+  // The trainer's copy of the list (model/ cannot include agents/) is the same.
+  EXPECT_EQ(observation_kinds(), std::vector<std::string>(std::begin(model::train::kTrainObservationKinds),
+                                                          std::end(model::train::kTrainObservationKinds)));
 }
 
 sim::PersonState walker(int id, sim::Vec2 at, sim::Vec2 velocity) {
