@@ -3,10 +3,11 @@
 
 Runs `socnav run --policy goal-straight` (no rendering) N times, then replays its decisions as
 sentences through socnav.Env(render=False) N times (the same episode, byte for byte), and prints
-the best wall times and their ratio. Usage, from the source tree after the build:
+the median and best wall times and their ratios (median of N runs is the figure to report). Usage, from the source tree after the build:
   PYTHONPATH=build/python /usr/bin/python3 tests/bench/python_env_overhead.py [SCENARIO] [N]
 """
 import json
+import statistics
 import subprocess
 import sys
 import tempfile
@@ -35,5 +36,7 @@ for _ in range(n):
         if terminated or truncated:
             break
     py.append((time.perf_counter() - t0) * 1000)
-print(json.dumps({"scenario": scenario, "decisions": len(texts), "cpp_best_ms": min(cpp),
-                  "python_best_ms": min(py), "ratio": min(py) / min(cpp)}))
+print(json.dumps({"scenario": scenario, "decisions": len(texts), "runs": n,
+                  "cpp_median_ms": statistics.median(cpp), "python_median_ms": statistics.median(py),
+                  "median_ratio": statistics.median(py) / statistics.median(cpp),
+                  "cpp_best_ms": min(cpp), "python_best_ms": min(py), "best_ratio": min(py) / min(cpp)}))
