@@ -10,8 +10,8 @@ namespace socnav::agents {
 PeopleDetector::PeopleDetector(const scenarios::PerceptionSpec& spec, std::uint64_t seed)
     : spec_(spec), seed_(sim::derive_seed(seed, "perception")) {}
 
-sim::Snapshot PeopleDetector::perceive(const sim::Snapshot& truth, const scenarios::Scenario& scenario,
-                                   long step) {
+sim::Snapshot PeopleDetector::perceive(const sim::Snapshot& truth,
+                                       const scenarios::Scenario& scenario, long step) {
   if (spec_.privileged) return truth;
   if (track_.size() < truth.people.size()) track_.resize(truth.people.size(), -1);
   VisibilityOptions view;

@@ -32,7 +32,8 @@ std::string with_perception(const std::string& file, const std::string& percepti
   return yaml;
 }
 
-scenarios::Scenario scenario(const std::string& perception, const std::string& file = "frontal_approach") {
+scenarios::Scenario scenario(const std::string& perception,
+                             const std::string& file = "frontal_approach") {
   return scenarios::load_scenario_text(with_perception(file, perception), "perc.yaml");
 }
 
@@ -140,8 +141,10 @@ TEST(Perception, MissesNoiseAndIdSwitchesAtTheirRates) {
   EXPECT_NEAR(std::sqrt(vsum2 / detected), 0.1, 0.005);
   EXPECT_NEAR(static_cast<double>(switches) / detected, 0.1, 0.02);
   // Seeded: the same seed and step give the same detections; another seed others.
-  agents::PeopleDetector a(s.robot.perception, 3), b(s.robot.perception, 3), c(s.robot.perception, 4);
-  EXPECT_EQ(sim::Snapshot(a.perceive(truth, s, 5)).people.size(), b.perceive(truth, s, 5).people.size());
+  agents::PeopleDetector a(s.robot.perception, 3), b(s.robot.perception, 3),
+      c(s.robot.perception, 4);
+  EXPECT_EQ(sim::Snapshot(a.perceive(truth, s, 5)).people.size(),
+            b.perceive(truth, s, 5).people.size());
   EXPECT_EQ(a.perceive(truth, s, 6).people[0].position, b.perceive(truth, s, 6).people[0].position);
   EXPECT_NE(a.perceive(truth, s, 7).people[0].position, c.perceive(truth, s, 7).people[0].position);
 }
@@ -164,9 +167,9 @@ TEST(Perception, PoliciesAndThePlannerActOnWhatIsPerceived) {
 
 // Same seed, same bytes, on any thread (the detector draws per step, not per call order).
 TEST(Perception, DeterministicAcrossThreads) {
-  scenarios::Scenario s = scenario(
-      "{miss_rate: 0.2, position_noise: 0.1, velocity_noise: 0.1, id_switch_rate: 0.05}",
-      "crowd_navigation");
+  scenarios::Scenario s =
+      scenario("{miss_rate: 0.2, position_noise: 0.1, velocity_noise: 0.1, id_switch_rate: 0.05}",
+               "crowd_navigation");
   sim::RunOptions o;
   o.policy = "social-force";
   o.seed = 4;
@@ -189,11 +192,13 @@ TEST(Perception, BadValuesAreLocatedErrors) {
     }
     return "no error";
   };
-  EXPECT_NE(error_of("{miss_rate: 1.5}").find("perc.yaml:"), std::string::npos) << error_of("{miss_rate: 1.5}");
+  EXPECT_NE(error_of("{miss_rate: 1.5}").find("perc.yaml:"), std::string::npos)
+      << error_of("{miss_rate: 1.5}");
   EXPECT_NE(error_of("{miss_rate: 1.5}").find("miss_rate"), std::string::npos);
   EXPECT_NE(error_of("{position_noise: -0.1}").find("position_noise"), std::string::npos);
   EXPECT_NE(error_of("{noise: 1}").find("noise"), std::string::npos);
-  EXPECT_NE(error_of("perfect").find("expected 'privileged'"), std::string::npos) << error_of("perfect");
+  EXPECT_NE(error_of("perfect").find("expected 'privileged'"), std::string::npos)
+      << error_of("perfect");
 }
 
 }  // namespace
