@@ -101,6 +101,16 @@ Outcome run(const scenarios::Scenario& s, const std::string& policy, std::uint64
   return out;
 }
 
+// The oracle reaches the goal without any contact on each of `seeds` of canonical `name`.
+void expect_oracle_succeeds(const std::string& name, const std::vector<std::uint64_t>& seeds) {
+  auto s = scenarios::load_scenario(canonical(name));
+  for (std::uint64_t seed : seeds) {
+    Outcome o = run(s, "oracle", seed);
+    EXPECT_FALSE(o.collided) << name << " seed " << seed;
+    EXPECT_EQ(o.outcome, sim::Outcome::kSuccess) << name << " seed " << seed;
+  }
+}
+
 TEST(Oracle, SucceedsOnCanonicalScenariosOver20Seeds) {
   for (const char* name : {"frontal_approach", "robot_overtaking", "intersection_no_gesture"}) {
     auto s = scenarios::load_scenario(canonical(name));
@@ -117,14 +127,7 @@ TEST(Oracle, SucceedsOnCanonicalScenariosOver20Seeds) {
 // The route turns through a 1 m door right behind a short forward sub-goal: the oracle used to
 // roll "forward" on along the sub-goal's heading into the jamb, score every move as a collision
 // and freeze at the door (0/10 on the canonical seeds).
-TEST(Oracle, EntersTheRoomThroughTheDoor) {
-  auto s = scenarios::load_scenario(canonical("entering_room"));
-  for (std::uint64_t seed = 0; seed < 3; ++seed) {
-    Outcome o = run(s, "oracle", seed);
-    EXPECT_FALSE(o.collided) << "seed " << seed;
-    EXPECT_EQ(o.outcome, sim::Outcome::kSuccess) << "seed " << seed;
-  }
-}
+TEST(Oracle, EntersTheRoomThroughTheDoor) { expect_oracle_succeeds("entering_room", {0, 1, 2}); }
 
 // The oracle's people-aware route: a standing person (a blocked disc) in the corridor makes the
 // way round longer and blocks the straight line; the base field stays as it was.
@@ -146,24 +149,12 @@ TEST(Oracle, PeopleAwareRouteGoesRoundAStandingPerson) {
 // Leaving the F-formation: with progress on the people-aware route, rollouts that go round the
 // members and a 0.2 m safety gap to standing people, the oracle leaves the group (2/10 on seeds
 // 0-9 with the 0.4 m gap, which made every way out cost more than holding; 10/10 now).
-TEST(Oracle, LeavesTheGroup) {
-  auto s = scenarios::load_scenario(canonical("leave_group"));
-  for (std::uint64_t seed = 0; seed < 4; ++seed) {
-    Outcome o = run(s, "oracle", seed);
-    EXPECT_FALSE(o.collided) << "seed " << seed;
-    EXPECT_EQ(o.outcome, sim::Outcome::kSuccess) << "seed " << seed;
-  }
-}
+TEST(Oracle, LeavesTheGroup) { expect_oracle_succeeds("leave_group", {0, 1, 2, 3}); }
 
 // A person stands in the middle of a 2.4 m corridor: the planner keeps 0.10 m (not 0.25 m) from a
 // standing person, so a way past exists (1/10 before, 10/10 now on seeds 0-9).
 TEST(Oracle, GetsPastAPersonStandingInTheCorridor) {
-  auto s = scenarios::load_scenario(canonical("pedestrian_obstruction"));
-  for (std::uint64_t seed : {0, 3, 4}) {
-    Outcome o = run(s, "oracle", seed);
-    EXPECT_FALSE(o.collided) << "seed " << seed;
-    EXPECT_EQ(o.outcome, sim::Outcome::kSuccess) << "seed " << seed;
-  }
+  expect_oracle_succeeds("pedestrian_obstruction", {0, 3, 4});
 }
 
 // Hard by the inner corner of an L-shaped corridor every straight line to the route ahead cuts
@@ -176,11 +167,7 @@ TEST(Route, LookAheadLeavesAnInnerCorner) {
   sim::Vec2 ahead = route.lookahead(at_corner, 2.0);
   EXPECT_GT((ahead - at_corner).norm(), 0.5);
   EXPECT_LT(route.cost_to_go(ahead), route.cost_to_go(at_corner) - 0.4);
-  for (std::uint64_t seed = 1; seed < 3; ++seed) {
-    Outcome o = run(s, "oracle", seed);
-    EXPECT_FALSE(o.collided) << "seed " << seed;
-    EXPECT_EQ(o.outcome, sim::Outcome::kSuccess) << "seed " << seed;
-  }
+  expect_oracle_succeeds("blind_corner", {1, 2});
 }
 
 // oracle-observable reacts only to the people the camera shows: a fast person overtaking from
