@@ -22,6 +22,7 @@
 #include "sim/cli/command.h"
 #include "sim/cli/option_ranges.h"
 #include "sim/core/input_error.h"
+#include "sim/core/outside_file.h"
 #include "sim/results_db.h"
 #include "sim/sweep.h"
 
@@ -65,12 +66,10 @@ std::string absolute(const std::string& p) {
   return fs::weakly_canonical(fs::absolute(p)).string();
 }
 
-std::string read_text(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+// The files socnav slurm keeps in DIR/slurm/ may have been edited or replaced by hand: read
+// them as outside files (regular files only, size-capped), so a FIFO or folder there is one
+// clear error instead of a hang.
+std::string read_text(const fs::path& p) { return sim::read_outside_file(p.string()); }
 
 void write_text(const fs::path& p, const std::string& text, bool executable) {
   fs::path tmp = p;
@@ -166,7 +165,8 @@ long merged_episodes(const fs::path& out) {
 
 std::map<std::string, std::string> read_settings(const fs::path& slurm_dir) {
   std::map<std::string, std::string> kv;
-  std::ifstream in(slurm_dir / kSettingsFile);
+  if (!fs::exists(slurm_dir / kSettingsFile)) return kv;
+  std::istringstream in(read_text(slurm_dir / kSettingsFile));
   std::string line;
   while (std::getline(in, line)) {
     size_t eq = line.find('=');
@@ -181,7 +181,8 @@ struct Submission {
 };
 std::vector<Submission> read_jobs(const fs::path& slurm_dir) {
   std::vector<Submission> jobs;
-  std::ifstream in(slurm_dir / kJobsFile);
+  if (!fs::exists(slurm_dir / kJobsFile)) return jobs;
+  std::istringstream in(read_text(slurm_dir / kJobsFile));
   std::string line;
   while (std::getline(in, line)) {
     std::istringstream ls(line);

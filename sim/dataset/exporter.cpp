@@ -14,6 +14,8 @@
 #include "agents/planning/route_words.h"
 #include "agents/policies/policy.h"
 #include "model/train/png_image.h"
+#include "sim/core/input_error.h"
+#include "sim/core/outside_file.h"
 #include "sim/core/rng.h"
 #include "sim/episode.h"
 #include "sim/dataset/facts.h"
@@ -77,22 +79,20 @@ Json conversations(const Dialog& d, const std::string& observation) {
   return conv;
 }
 
-Json read_json(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  if (!in) throw std::invalid_argument("--append: cannot read " + p.string());
-  std::stringstream ss;
-  ss << in.rdbuf();
-  Json j = Json::parse(ss.str(), nullptr, false);
-  if (j.is_discarded()) throw std::invalid_argument("--append: " + p.string() + " is not valid JSON");
-  return j;
+// An earlier export's file, read as an outside file (regular files only, size-capped: a FIFO
+// or a folder in its place is an error, not a hang).
+std::string read_text(const fs::path& p) {
+  try {
+    return read_outside_file(p.string());
+  } catch (const InputError& e) {
+    throw std::invalid_argument(std::string("--append: cannot read the earlier export: ") + e.what());
+  }
 }
 
-std::string read_text(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  if (!in) throw std::invalid_argument("--append: cannot read " + p.string());
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
+Json read_json(const fs::path& p) {
+  Json j = Json::parse(read_text(p), nullptr, false);
+  if (j.is_discarded()) throw std::invalid_argument("--append: " + p.string() + " is not valid JSON");
+  return j;
 }
 
 // The files of the export being appended to (DAgger's aggregated data). Its frames must be

@@ -7,6 +7,8 @@
 #include <fstream>
 #include <sstream>
 
+#include <sys/stat.h>
+
 #include <nlohmann/json.hpp>
 
 #include "agents/action.h"
@@ -317,6 +319,17 @@ TEST(Exporter, AppendAddsTrainFramesAndKeepsTheTestSplit) {
   EXPECT_THROW(export_dataset(frontal_suite(1), more, blocks), std::invalid_argument);
   more.out_dir = dir + "_none";
   EXPECT_THROW(export_dataset(frontal_suite(1), more, blocks), std::invalid_argument);
+  // A FIFO where an earlier file should be is a clear error, not a read that never returns.
+  more.out_dir = dir;
+  more.teacher = o.teacher;
+  fs::remove(fs::path(dir) / "eval.jsonl");
+  ASSERT_EQ(mkfifo((fs::path(dir) / "eval.jsonl").c_str(), 0600), 0);
+  try {
+    export_dataset(frontal_suite(1), more, blocks);
+    ADD_FAILURE() << "no error for a FIFO";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("eval.jsonl"), std::string::npos) << e.what();
+  }
   fs::remove_all(dir);
 }
 

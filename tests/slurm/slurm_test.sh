@@ -246,4 +246,13 @@ wait_for 90 "the resubmitted jobs" queue_empty
 same_as_whole "resubmitted shards 1,2"
 grep -q "edited by the user" "$tmp"/run/slurm/logs/sweep-*_1.out ||
   fail "the edited script did not run"
+# A FIFO in place of the jobs file is one located error (exit 2), not a read that never returns.
+rm "$tmp/run/slurm/jobs"
+mkfifo "$tmp/run/slurm/jobs"
+set +e
+timeout 20 "$socnav" slurm status "$tmp/run" >"$tmp/fifo.out" 2>&1
+rc=$?
+set -e
+[ $rc -eq 2 ] && grep -q "^socnav: error: .*slurm/jobs: is not a regular file" "$tmp/fifo.out" ||
+  fail "a FIFO jobs file gave rc $rc: $(cat "$tmp/fifo.out")"
 echo "test_slurm: PASS after $(elapsed)"
