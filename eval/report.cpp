@@ -227,19 +227,22 @@ std::string section_axes(const ResultSet& r, const std::vector<std::string>& met
   std::string out;
   const auto rates = std::set<std::string>{"success", "collision", "timeout"};
   for (const auto& [axis, xs] : numeric_axes(r)) {
+    // Each episode's value of this axis, parsed once (NaN: the episode does not vary it).
+    std::vector<double> at(r.episodes.size(), NAN);
+    for (size_t i = 0; i < r.episodes.size(); ++i)
+      for (const auto& [key, text] : parse_variation(r.episodes[i].variation))
+        if (key == axis) at[i] = std::strtod(text.c_str(), nullptr);
     for (const auto& m : metrics) {
       std::vector<BarSeries> series;
       for (const auto& p : r.policies()) {
         BarSeries s{p, {}, {}, {}};
         for (double x : xs) {
           std::vector<double> values;
-          for (const auto& e : r.episodes) {
-            if (!e.ok() || e.policy != p) continue;
-            for (const auto& [key, text] : parse_variation(e.variation))
-              if (key == axis && std::strtod(text.c_str(), nullptr) == x) {
-                const double v = metric(e.metrics, m);
-                if (std::isfinite(v)) values.push_back(v);
-              }
+          for (size_t i = 0; i < r.episodes.size(); ++i) {
+            const EpisodeRecord& e = r.episodes[i];
+            if (!e.ok() || e.policy != p || at[i] != x) continue;
+            const double v = metric(e.metrics, m);
+            if (std::isfinite(v)) values.push_back(v);
           }
           const Interval ci = rates.count(m) ? wilson_interval(values)
                                              : bootstrap_mean_ci(values, 0);

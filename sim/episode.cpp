@@ -161,17 +161,24 @@ void Episode::execute(agents::Decision decision, size_t record, const Snapshot& 
     req.goal_radius = scenario_.robot.goal_radius;
     req.action = last_decision_.action;
     req.map = &scenario_.map;
-    // The people as the robot perceives them now (the true state unless robot.perception).
-    const Snapshot now = snapshot();
-    const Snapshot& seen = perception_ ? perceived(now) : now;
-    for (size_t i = 0; i < seen.people.size(); ++i) {
-      if (!seen.people[i].active) continue;
-      const PersonAttributes& at = seen.attributes[i];
+    // The people as the robot perceives them now: the true state (read in place) unless
+    // robot.perception sets a detector.
+    const std::vector<PersonState>* people = &people_;
+    const std::vector<PersonAttributes>* attributes = &crowd_->attributes();
+    if (perception_) {
+      const Snapshot& seen = perceived(snapshot());
+      people = &seen.people;
+      attributes = &seen.attributes;
+    }
+    for (size_t i = 0; i < people->size(); ++i) {
+      const PersonState& person = (*people)[i];
+      if (!person.active) continue;
+      const PersonAttributes& at = (*attributes)[i];
       agents::PredictedPerson p;
-      p.position = seen.people[i].position;
-      p.velocity = seen.people[i].velocity;
+      p.position = person.position;
+      p.velocity = person.velocity;
       p.radius = at.radius;
-      p.id = seen.people[i].id;
+      p.id = person.id;
       p.description = at.shirt_name + " shirt " + at.trousers_name + " trousers" +
                       (at.hat ? " hat" : "") + (at.bag ? " bag" : "");
       req.people.push_back(p);

@@ -18,10 +18,7 @@ sim::Snapshot PeopleDetector::perceive(const sim::Snapshot& truth,
   view.max_range = spec_.range;
   view.field_of_view = spec_.field_of_view;
   view.occlusion = spec_.occlusion;
-  std::vector<bool> in_view(truth.people.size(), false);
-  for (const VisiblePerson& v : visible_by_geometry(truth, scenario, view))
-    for (size_t i = 0; i < truth.people.size(); ++i)
-      if (truth.people[i].id == v.id) in_view[i] = true;
+  const std::vector<bool> in_view = visible_mask(truth, scenario, view);
 
   sim::Snapshot out = truth;
   out.people.clear();

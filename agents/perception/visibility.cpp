@@ -47,6 +47,19 @@ std::vector<VisiblePerson> visible_by_geometry(const Snapshot& snapshot,
   return out;
 }
 
+std::vector<bool> visible_mask(const Snapshot& snapshot, const scenarios::Scenario& scenario,
+                               const VisibilityOptions& options) {
+  std::vector<bool> mask(snapshot.people.size(), false);
+  const std::vector<VisiblePerson> visible = visible_by_geometry(snapshot, scenario, options);
+  size_t k = 0;  // both lists are in snapshot order
+  for (size_t i = 0; i < snapshot.people.size() && k < visible.size(); ++i)
+    if (snapshot.people[i].id == visible[k].id) {
+      mask[i] = true;
+      ++k;
+    }
+  return mask;
+}
+
 std::vector<VisiblePerson> visible_from_pixel_counts(const Snapshot& snapshot,
                                                      const std::vector<int>& pixels_per_person,
                                                      const VisibilityOptions& options) {

@@ -31,6 +31,11 @@ std::vector<VisiblePerson> visible_by_geometry(const sim::Snapshot& snapshot,
                                                const scenarios::Scenario& scenario,
                                                const VisibilityOptions& options = {});
 
+// The same test as a flag per index of snapshot.people (true: visible), for callers that walk
+// the snapshot rather than the ids.
+std::vector<bool> visible_mask(const sim::Snapshot& snapshot, const scenarios::Scenario& scenario,
+                               const VisibilityOptions& options = {});
+
 // People with at least min_pixels pixels in the id image and within max_range.
 // pixels_per_person: (n_people) pixel counts of each person id in the frame's instance-id image.
 std::vector<VisiblePerson> visible_from_pixel_counts(const sim::Snapshot& snapshot,

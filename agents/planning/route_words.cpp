@@ -79,10 +79,10 @@ std::string people_sentence(const sim::Snapshot& snapshot, const scenarios::Scen
     int index;
   };
   std::vector<Seen> seen;
-  for (const VisiblePerson& v : visible_by_geometry(snapshot, scenario))
-    for (size_t i = 0; i < snapshot.people.size(); ++i)
-      if (snapshot.people[i].id == v.id)
-        seen.push_back({(snapshot.people[i].position - pose.position()).norm(), static_cast<int>(i)});
+  const std::vector<bool> visible = visible_mask(snapshot, scenario);
+  for (size_t i = 0; i < snapshot.people.size(); ++i)
+    if (visible[i])
+      seen.push_back({(snapshot.people[i].position - pose.position()).norm(), static_cast<int>(i)});
   if (seen.empty()) return "Nobody is in view.";
   std::stable_sort(seen.begin(), seen.end(),
                    [](const Seen& a, const Seen& b) { return a.distance < b.distance; });

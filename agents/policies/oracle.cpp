@@ -220,11 +220,9 @@ OracleChoice OracleScorer::choose(const sim::Snapshot& snap, const scenarios::Sc
   req.limits = lim;
   req.horizon = impl_->config.horizon;
   // The people the oracle reacts to: everyone, or (observable) those the camera shows.
-  std::vector<bool> seen(snap.people.size(), !impl_->config.observable);
-  if (impl_->config.observable)
-    for (const VisiblePerson& v : visible_by_geometry(snap, s))
-      for (size_t i = 0; i < snap.people.size(); ++i)
-        if (snap.people[i].id == v.id) seen[i] = true;
+  const std::vector<bool> seen = impl_->config.observable
+                                      ? visible_mask(snap, s)
+                                      : std::vector<bool>(snap.people.size(), true);
   std::vector<Person> people;
   for (size_t i = 0; i < snap.people.size(); ++i) {
     const auto& p = snap.people[i];
