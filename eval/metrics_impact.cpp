@@ -1,5 +1,7 @@
 // Human impact and interaction: social forces between robot and people (HuNavSim's SFM terms),
-// social work, pedestrian speeds, yield / backup ratios, being looked at.
+// social work, pedestrian speeds, yield / backup ratios, being looked at; how far replayed people
+// drifted from their recording.
+#include <algorithm>
 #include <cmath>
 
 #include "eval/catalogue.h"
@@ -35,30 +37,59 @@ double near_ratio(C c, F pred) {
   return n > 0 ? yes / n : kNaN;
 }
 
+// Distance between each replayed person and where its recording puts them, over the steps where
+// the person is present and the recording covers t (StepRecord::recorded).
+struct Drift {
+  double sum = 0, max = 0;
+  size_t samples = 0;
+  std::vector<int> switched;  // person ids that switched to the crowd model
+};
+
+const Drift& drift(C c) {
+  return c.memo<Drift>("replay_drift", [&] {
+    Drift d;
+    for (const auto& step : c.log.steps) {
+      for (const auto& r : step.recorded) {
+        if (r.person < 0 || static_cast<size_t>(r.person) >= step.people.size()) continue;
+        const sim::PersonState& p = step.people[r.person];
+        if (!r.replaying &&
+            std::find(d.switched.begin(), d.switched.end(), r.person) == d.switched.end())
+          d.switched.push_back(r.person);
+        if (!p.active) continue;
+        const double e = (p.position - r.position).norm();
+        d.sum += e;
+        d.max = std::max(d.max, e);
+        d.samples += 1;
+      }
+    }
+    return d;
+  });
+}
+
 }  // namespace
 
 // Per-step force terms, summed over the episode with weight w per step (dt, or 1 for HuNavSim).
 ForceSums force_sums(C c, double w) {
   return c.memo<ForceSums>("force_sums:" + std::to_string(w), [&] {
-  ForceSums s;
-  for (size_t i = 0; i < c.steps(); ++i) {
-    SfmAgent robot = robot_agent(c, i);
-    sim::Vec2 on_robot(0, 0);
-    double by_robot = 0, on_robot_moduli = 0;
-    c.for_people(i, [&](size_t k, const sim::PersonState&) {
-      SfmAgent person = person_agent(c, i, k);
-      sim::Vec2 f = social_force(person, robot);
-      on_robot += f;
-      on_robot_moduli += f.norm();
-      by_robot += social_force(robot, person).norm();
-    });
-    double obstacle = obstacle_force(robot, c.colliders).norm();
-    s.on_people += w * by_robot;
-    s.on_robot += w * on_robot_moduli;
-    s.obstacle_on_robot += w * obstacle;
-    s.work += w * (on_robot.norm() + obstacle + by_robot);
-  }
-  return s;
+    ForceSums s;
+    for (size_t i = 0; i < c.steps(); ++i) {
+      SfmAgent robot = robot_agent(c, i);
+      sim::Vec2 on_robot(0, 0);
+      double by_robot = 0, on_robot_moduli = 0;
+      c.for_people(i, [&](size_t k, const sim::PersonState&) {
+        SfmAgent person = person_agent(c, i, k);
+        sim::Vec2 f = social_force(person, robot);
+        on_robot += f;
+        on_robot_moduli += f.norm();
+        by_robot += social_force(robot, person).norm();
+      });
+      double obstacle = obstacle_force(robot, c.colliders).norm();
+      s.on_people += w * by_robot;
+      s.on_robot += w * on_robot_moduli;
+      s.obstacle_on_robot += w * obstacle;
+      s.work += w * (on_robot.norm() + obstacle + by_robot);
+    }
+    return s;
   });
 }
 
@@ -81,9 +112,8 @@ void add_impact_metrics(CatalogueBuilder& b) {
         [](C c) {
           std::vector<double> v;
           for (size_t i = 0; i < c.steps(); ++i)
-            c.for_people(i, [&](size_t, const sim::PersonState& p) {
-              v.push_back(p.velocity.norm());
-            });
+            c.for_people(
+                i, [&](size_t, const sim::PersonState& p) { v.push_back(p.velocity.norm()); });
           return mean_of(v);
         });
   b.add("closest_pedestrian_speed_avg", "m/s", Better::kNone,
@@ -98,9 +128,8 @@ void add_impact_metrics(CatalogueBuilder& b) {
         "share of steps with someone within yield_radius (d_c) where |v| < yield_speed "
         "(Habitat 3.0)",
         [](C c) {
-          return near_ratio(c, [&](size_t i) {
-            return std::abs(c.robot[i + 1].v) < c.params.yield_speed;
-          });
+          return near_ratio(
+              c, [&](size_t i) { return std::abs(c.robot[i + 1].v) < c.params.yield_speed; });
         });
   b.add("backup_ratio", "0..1", Better::kNone,
         "share of those steps where the robot reverses (v < 0)",
@@ -119,12 +148,27 @@ void add_impact_metrics(CatalogueBuilder& b) {
               if (std::abs(sim::wrap_angle(std::atan2(d.y(), d.x()) - p.heading)) >
                   c.params.gaze_half_angle)
                 return;
-              if (c.line_of_sight(p.position, c.robot[i + 1].p))
-                looked = true;
+              if (c.line_of_sight(p.position, c.robot[i + 1].p)) looked = true;
             });
             if (looked) t += c.dt;
           }
           return t;
+        });
+  b.add("replay_drift_mean", "m", Better::kLower,
+        "mean |x_k(t) - x_rec_k(t)| over replayed people's present samples; NaN without replay",
+        [](C c) {
+          const Drift& d = drift(c);
+          return d.samples > 0 ? d.sum / static_cast<double>(d.samples) : kNaN;
+        });
+  b.add("replay_drift_max", "m", Better::kLower,
+        "max |x_k(t) - x_rec_k(t)| over replayed people's present samples; NaN without replay",
+        [](C c) { return drift(c).samples > 0 ? drift(c).max : kNaN; });
+  b.add("replay_switched", "count", Better::kLower,
+        "replayed people handed over to the crowd model (switch_distance / switch_ttc); NaN "
+        "without replay",
+        [](C c) {
+          const Drift& d = drift(c);
+          return d.samples > 0 ? static_cast<double>(d.switched.size()) : kNaN;
         });
 }
 

@@ -48,6 +48,12 @@ std::vector<std::string> present(const ResultSet& r, const std::vector<std::stri
   return out;
 }
 
+bool any_value(const ResultSet& r, const std::string& m) {
+  for (const auto& e : r.episodes)
+    if (e.ok() && std::isfinite(metric(e.metrics, m))) return true;
+  return false;
+}
+
 std::string unit_label(const ResultSet& r, const std::string& metric) {
   OutputInfo info = output_info(r, metric);
   return info.unit.empty() ? metric : metric + " [" + info.unit + "]";
@@ -348,8 +354,12 @@ std::string report_html(const ResultSet& r, const ReportOptions& o) {
   html += section_failed(r);
   html += section_bars(r, bars);
   html += section_distributions(r, dists);
-  html += section_axes(r, present(r, {"success", "collision", "timeout", "spl",
-                                      "min_distance_to_people"}, 5));
+  std::vector<std::string> axis_metrics =
+      present(r, {"success", "collision", "timeout", "spl", "min_distance_to_people"}, 5);
+  // Metrics only some scenarios have (replayed crowds) join when any episode has a value.
+  for (const auto& m : present(r, {"replay_drift_mean", "replay_switched"}, 0))
+    if (any_value(r, m)) axis_metrics.push_back(m);
+  html += section_axes(r, axis_metrics);
   html += section_heatmaps(r);
   html += section_trajectories(r, o);
   html += "</body></html>\n";

@@ -236,7 +236,7 @@ CrowdSpec parse_crowd(const Value& v) {
     if (!s->is_list()) s->fail("expected a list of spawn blocks");
     for (const auto& item : s->list) {
       if (!item.is_map()) item.fail("expected a spawn block (a map with region, count, ...)");
-      item.required("region");
+      if (item.string("type", "region") != "replay") item.required("region");  // replay: the file
     }
     c.spawns = *s;
   }

@@ -270,6 +270,7 @@ void Episode::stage_record() {
     rec.t = t_;
     rec.robot = robot_;
     rec.people = people_;
+    rec.recorded = crowd_->recorded();  // replayed people's recordings (drift metric)
     log_.steps.push_back(std::move(rec));
     for (const auto& c : world_->take_contacts()) {
       Event e;

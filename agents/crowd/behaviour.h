@@ -12,6 +12,7 @@
 
 #include "agents/crowd/tracks.h"
 #include "scenarios/scenario.h"
+#include "sim/core/episode_log.h"
 #include "sim/core/map.h"
 #include "sim/core/rng.h"
 #include "sim/core/types.h"
@@ -21,16 +22,19 @@ namespace socnav::agents {
 struct BehaviourContext {
   const sim::Snapshot& snapshot;  // everyone's state at the start of this step
   const sim::StaticMap& map;
-  double dt = 0.05;               // s
-  sim::Rng& rng;                  // the crowd's own stream
-  size_t self = 0;                // index of the person being asked
+  double dt = 0.05;  // s
+  sim::Rng& rng;     // the crowd's own stream
+  size_t self = 0;   // index of the person being asked
 };
 
 struct Intent {
-  sim::Vec2 velocity{0, 0};            // m/s, preferred velocity handed to the crowd model
-  std::optional<double> heading;       // rad, face this way (standing, talking, queueing)
-  std::optional<sim::Vec2> teleport;   // m, be exactly here (replay); bypasses the crowd model
-  bool active = true;                  // false: not in the world (replay outside its track)
+  sim::Vec2 velocity{0, 0};           // m/s, preferred velocity handed to the crowd model
+  std::optional<double> heading;      // rad, face this way (standing, talking, queueing)
+  std::optional<sim::Vec2> teleport;  // m, be exactly here (replay); bypasses the crowd model
+  bool active = true;                 // false: not in the world (replay outside its track)
+  // Replay: where the recording puts the person at the end of this step (for the drift
+  // metric), also after the person has switched to the crowd model; nullopt outside the track.
+  std::optional<sim::RecordedPosition> recorded;
 };
 
 class Behaviour {
@@ -63,6 +67,13 @@ struct StartState {
 };
 std::optional<StartState> behaviour_start(const scenarios::Component& spec,
                                           const BehaviourSetup& setup);
+
+// The replay behaviour's keys other than `id` (a `type: replay` spawn takes the same ones), and
+// its track file, read once per file through `setup.track_cache`; throws InputError where
+// `file` is written or at the bad row.
+const std::vector<std::string>& replay_keys();
+std::shared_ptr<const Tracks> replay_tracks(const scenarios::Value& file,
+                                            const BehaviourSetup& setup);
 
 // A uniformly random free point of `polygon` (inside it, outside solid obstacles, at least
 // `radius` from every collider and clear of `others` discs); nullopt after `tries` misses.

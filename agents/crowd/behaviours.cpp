@@ -2,6 +2,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <limits>
 
 #include "agents/crowd/behaviour.h"
 #include "sim/core/outside_file.h"
@@ -41,8 +42,7 @@ class WaypointBehaviour : public Behaviour {
 
   Intent intent(const sim::PersonState& self, const sim::PersonAttributes& attr,
                 const BehaviourContext&) override {
-    while (next_ < waypoints_.size() &&
-           (waypoints_[next_] - self.position).norm() < tolerance_) {
+    while (next_ < waypoints_.size() && (waypoints_[next_] - self.position).norm() < tolerance_) {
       ++next_;
       if (next_ == waypoints_.size() && loop_) next_ = 0;
     }
@@ -101,9 +101,9 @@ class WanderBehaviour : public Behaviour {
 struct QueueState {
   Vec2 head{0, 0}, direction{1, 0};  // the line extends from head along direction (unit)
   double spacing = 0.8, service_time = 5.0;
-  std::vector<size_t> waiting;       // person indices, front first
+  std::vector<size_t> waiting;  // person indices, front first
   std::vector<size_t> served;
-  double service_started = -1;       // s; -1 while the front is not yet at the head
+  double service_started = -1;  // s; -1 while the front is not yet at the head
   double last_update = -1;
 
   void update(const sim::Snapshot& snap) {
@@ -143,7 +143,8 @@ class QueueBehaviour : public Behaviour {
     const double rank = static_cast<double>(it - q.waiting.begin());
     const Vec2 slot = q.head + rank * q.spacing * q.direction;
     i.velocity = arrive(self.position, slot, attr.preferred_speed);
-    if ((slot - self.position).norm() < 0.3) i.heading = std::atan2(-q.direction.y(), -q.direction.x());
+    if ((slot - self.position).norm() < 0.3)
+      i.heading = std::atan2(-q.direction.y(), -q.direction.x());
     return i;
   }
 
@@ -156,13 +157,28 @@ class QueueBehaviour : public Behaviour {
 struct ReplaySpec {
   std::shared_ptr<const Tracks> tracks;
   const std::vector<TrackSample>* track = nullptr;
-  double frame_period = 1.0;  // s per file time unit
-  double start_time = 0;      // file time shown at t = 0
-  double switch_distance = 0; // m; 0: never hand over to the crowd model
+  double frame_period = 1.0;   // s per file time unit
+  double start_time = 0;       // file time shown at t = 0
+  double switch_distance = 0;  // m; 0: never hand over for distance
+  double switch_ttc = 0;       // s; 0: never hand over for time to collision
 };
 
-// Plays a recorded track (position set every step); with switch_distance, hands the person
-// over to the crowd model for good once the robot comes that close, heading for the track's end.
+// Time (s) until two discs `radius` apart (sum of radii) touch at constant relative velocity;
+// 0 when touching, +inf when they never meet. d = other - self position, r = other - self velocity.
+double time_to_contact(const Vec2& d, const Vec2& r, double radius) {
+  const double c = d.squaredNorm() - radius * radius;
+  if (c <= 0) return 0;
+  const double a = r.squaredNorm(), b = d.dot(r);
+  if (a < 1e-12 || b >= 0) return std::numeric_limits<double>::infinity();
+  const double disc = b * b - a * c;
+  if (disc < 0) return std::numeric_limits<double>::infinity();
+  return (-b - std::sqrt(disc)) / a;
+}
+
+// Plays a recorded track (position set every step). It hands the person over to the crowd model
+// for good once the robot comes within switch_distance, or the constant-velocity time to collision
+// (recorded velocity against the robot's) drops below switch_ttc; the person then heads for the
+// track's end and leaves there once the recording is over.
 class ReplayBehaviour : public Behaviour {
  public:
   explicit ReplayBehaviour(ReplaySpec spec) : spec_(std::move(spec)) {}
@@ -170,21 +186,31 @@ class ReplayBehaviour : public Behaviour {
   Intent intent(const sim::PersonState& self, const sim::PersonAttributes& attr,
                 const BehaviourContext& ctx) override {
     Intent i;
-    if (switched_) {
-      i.velocity = arrive(self.position, spec_.track->back().position, attr.preferred_speed);
+    if (left_) {
+      i.active = false;
       return i;
     }
     // The state at the end of this step: the physics moves the person there.
     const double file_t = spec_.start_time + (ctx.snapshot.t + ctx.dt) / spec_.frame_period;
     Vec2 p, v;
-    if (!track_state(*spec_.track, file_t, spec_.frame_period, p, v)) {
+    const bool on_track = track_state(*spec_.track, file_t, spec_.frame_period, p, v);
+    if (on_track) i.recorded = sim::RecordedPosition{-1, p, true};
+    if (!switched_ && !on_track) {
       i.active = false;
       return i;
     }
-    if (self.active && spec_.switch_distance > 0 &&
-        (ctx.snapshot.robot.pose.position() - self.position).norm() < spec_.switch_distance) {
+    if (!switched_ && self.active && should_switch(self, attr, ctx.snapshot.robot, v))
       switched_ = true;
-      i.velocity = arrive(self.position, spec_.track->back().position, attr.preferred_speed);
+    if (switched_) {
+      const Vec2 exit = spec_.track->back().position;
+      constexpr double kExitRadius = 0.5;  // m
+      if (!on_track && (exit - self.position).norm() < kExitRadius) {
+        left_ = true;
+        i.active = false;
+        return i;
+      }
+      if (i.recorded) i.recorded->replaying = false;
+      i.velocity = arrive(self.position, exit, attr.preferred_speed);
       return i;
     }
     i.teleport = p;
@@ -193,35 +219,64 @@ class ReplayBehaviour : public Behaviour {
   }
 
  private:
+  bool should_switch(const sim::PersonState& self, const sim::PersonAttributes& attr,
+                     const sim::RobotState& robot, const Vec2& recorded_velocity) const {
+    const Vec2 d = robot.pose.position() - self.position;
+    if (spec_.switch_distance > 0 && d.norm() < spec_.switch_distance) return true;
+    if (spec_.switch_ttc <= 0) return false;
+    const Vec2 robot_velocity =
+        robot.v * Vec2(std::cos(robot.pose.theta), std::sin(robot.pose.theta));
+    return time_to_contact(d, robot_velocity - recorded_velocity, attr.radius + robot.radius) <
+           spec_.switch_ttc;
+  }
+
   ReplaySpec spec_;
   bool switched_ = false;
+  bool left_ = false;  // switched, reached the exit after the recording ended: gone
 };
+
+}  // namespace
+
+const std::vector<std::string>& replay_keys() {
+  static const std::vector<std::string> keys = {"file", "frame_period", "start_time",
+                                                "switch_distance", "switch_ttc"};
+  return keys;
+}
+
+std::shared_ptr<const Tracks> replay_tracks(const scenarios::Value& file,
+                                            const BehaviourSetup& setup) {
+  std::filesystem::path path = file.as_string();
+  if (path.is_relative() && !setup.base_dir.empty())
+    path = std::filesystem::path(setup.base_dir) / path;
+  std::string key = path.lexically_normal().string();
+  if (setup.track_cache && setup.track_cache->count(key)) return setup.track_cache->at(key);
+  // The one reader for outside files; a bad path is reported where file: is written.
+  std::string text =
+      scenarios::read_named_file(file, path.string(), "", "track file", sim::kMaxOutsideFileBytes);
+  auto tracks = std::make_shared<const Tracks>(parse_tracks(text, path.string()));
+  if (setup.track_cache) (*setup.track_cache)[key] = tracks;
+  return tracks;
+}
+
+namespace {
 
 ReplaySpec replay_spec(const scenarios::Component& spec, const BehaviourSetup& setup) {
   const scenarios::Value& p = spec.params;
-  p.check_keys({"file", "id", "switch_distance", "frame_period", "start_time"});
-  const scenarios::Value& file = p.required("file");
-  std::filesystem::path path = file.as_string();
-  if (path.is_relative() && !setup.base_dir.empty()) path = std::filesystem::path(setup.base_dir) / path;
+  std::vector<std::string> keys = replay_keys();
+  keys.push_back("id");
+  p.check_keys(keys);
   ReplaySpec r;
-  std::string key = path.lexically_normal().string();
-  if (setup.track_cache && setup.track_cache->count(key)) {
-    r.tracks = setup.track_cache->at(key);
-  } else {
-    // The one reader for outside files; a bad path is reported where file: is written.
-    std::string text = scenarios::read_named_file(file, path.string(), "", "track file",
-                                                  sim::kMaxOutsideFileBytes);
-    r.tracks = std::make_shared<const Tracks>(parse_tracks(text, path.string()));
-    if (setup.track_cache) (*setup.track_cache)[key] = r.tracks;
-  }
+  r.tracks = replay_tracks(p.required("file"), setup);
   const scenarios::Value& id = p.required("id");
   long long wanted = id.as_int(-1000000000000LL, 1000000000000LL);
   auto it = r.tracks->by_id.find(wanted);
-  if (it == r.tracks->by_id.end()) id.fail("no track with id " + id.scalar + " in " + path.string());
+  if (it == r.tracks->by_id.end())
+    id.fail("no track with id " + id.scalar + " in " + r.tracks->file);
   r.track = &it->second;
   r.frame_period = p.number("frame_period", 1.0, 1e-6, 1e6);
   r.start_time = p.number("start_time", r.tracks->first_time, -1e12, 1e12);
   r.switch_distance = p.number("switch_distance", 0.0, 0.0, 100.0);
+  r.switch_ttc = p.number("switch_ttc", 0.0, 0.0, 3600.0);
   return r;
 }
 

@@ -19,8 +19,8 @@ struct Crowd::Source {
   std::vector<sim::Vec2> sink;  // empty: people stay
   double rate = 0.5;            // people per second (Poisson arrivals)
   scenarios::Component behaviour;
-  std::vector<size_t> pool;     // person indices
-  double next_arrival = 0;      // s
+  std::vector<size_t> pool;  // person indices
+  double next_arrival = 0;   // s
   sim::Rng rng;
 };
 
@@ -96,8 +96,8 @@ Crowd::Crowd(const scenarios::Scenario& scenario, std::uint64_t seed)
       }
     }
     add_person(spec.behaviour, spec.reaction, spec.where, spec.attributes, spec.start,
-               spec.heading_given ? std::optional<double>(spec.heading) : std::nullopt,
-               spec.group, attribute_rng);
+               spec.heading_given ? std::optional<double>(spec.heading) : std::nullopt, spec.group,
+               attribute_rng);
   }
 
   // Group formations replace their members' behaviours.
@@ -116,7 +116,8 @@ Crowd::Crowd(const scenarios::Scenario& scenario, std::uint64_t seed)
     double widest = 0;
     for (size_t k = 0; k < members.size(); ++k) {
       people_[members[k]].behaviour = std::move(plan.behaviours[k]);
-      if (!scenario.crowd.people[members[k]].heading_given) initial_[members[k]].heading = plan.headings[k];
+      if (!scenario.crowd.people[members[k]].heading_given)
+        initial_[members[k]].heading = plan.headings[k];
       widest = std::max(widest, attributes_[members[k]].radius);
     }
     if (plan.o_space)
@@ -142,20 +143,24 @@ Crowd::~Crowd() = default;
 
 bool Crowd::kinematic() const { return model_->kinematic(); }
 
+BehaviourSetup Crowd::behaviour_setup(double person_radius) {
+  BehaviourSetup setup;
+  setup.base_dir = std::filesystem::path(scenario_.source_file).parent_path().string();
+  setup.person_radius = person_radius;
+  setup.shared = &shared_;
+  setup.track_cache = &tracks_;
+  return setup;
+}
+
 void Crowd::add_person(const scenarios::Component& behaviour, const std::string& reaction,
                        const SourceLocation& where, const scenarios::Value& overrides,
                        sim::Vec2 start, std::optional<double> heading, int group,
                        sim::Rng& attribute_rng, const sim::PersonAttributes* drawn) {
   const size_t index = people_.size();
-  attributes_.push_back(drawn ? *drawn
-                              : sample_attributes(scenario_.crowd.attributes, overrides,
-                                                  attribute_rng));
+  attributes_.push_back(
+      drawn ? *drawn : sample_attributes(scenario_.crowd.attributes, overrides, attribute_rng));
   attributes_.back().reaction = reaction;
-  BehaviourSetup setup;
-  setup.base_dir = std::filesystem::path(scenario_.source_file).parent_path().string();
-  setup.person_radius = attributes_.back().radius;
-  setup.shared = &shared_;
-  setup.track_cache = &tracks_;
+  BehaviourSetup setup = behaviour_setup(attributes_.back().radius);
   Person person;
   person.behaviour = make_behaviour(behaviour, setup);
   person.reaction = Reaction(parse_reaction(reaction, where),
@@ -169,8 +174,8 @@ void Crowd::add_person(const scenarios::Component& behaviour, const std::string&
     p.position = s->position;
     p.active = s->active;
   }
-  p.heading = heading ? *heading
-                      : initial_heading(behaviour, p.position, scenario_.robot.start.position());
+  p.heading =
+      heading ? *heading : initial_heading(behaviour, p.position, scenario_.robot.start.position());
   p.group = group;
   initial_.push_back(p);
 }
@@ -183,12 +188,21 @@ void Crowd::add_spawns(std::uint64_t seed, sim::Rng& attribute_rng) {
   // Everyone placed so far (and the robot) must stay clear of new people.
   std::vector<Disc> placed;
   placed.push_back({scenario_.robot.start.position(), scenario_.robot.radius});
-  for (size_t i = 0; i < initial_.size(); ++i) placed.push_back({initial_[i].position, attributes_[i].radius});
+  for (size_t i = 0; i < initial_.size(); ++i)
+    placed.push_back({initial_[i].position, attributes_[i].radius});
 
   for (size_t k = 0; k < spawns.list.size(); ++k) {
     const scenarios::Value& s = spawns.list[k];
-    if (!s.is_map()) s.fail("expected a spawn block {region: ..., count: N} or {type: source, ...}");
+    if (!s.is_map())
+      s.fail("expected a spawn block {region: ..., count: N} or {type: source, ...}");
     const std::string type = s.string("type", "region");
+    if (type == "replay") {
+      const size_t first = people_.size();
+      add_replay_spawn(s, attribute_rng);
+      for (size_t i = first; i < people_.size(); ++i)
+        if (initial_[i].active) placed.push_back({initial_[i].position, attributes_[i].radius});
+      continue;
+    }
     const std::vector<sim::Vec2> region = region_of(s.required("region"));
     const scenarios::Value* b = s.find("behaviour");
     scenarios::Component behaviour = component_from(b ? *b : scenarios::Value{}, "stand");
@@ -209,10 +223,9 @@ void Crowd::add_spawns(std::uint64_t seed, sim::Rng& attribute_rng) {
                             ? s.integer("count", 0, 0, 100000)
                             : std::llround(s.number("density", 0, 0, 10) * polygon_area(region));
       if (count > 100000) {  // the bound on count:, for density: too (area <= (2e6 m)^2)
-        s.required("density").fail("density over this region's " +
-                                   std::to_string(std::llround(polygon_area(region))) +
-                                   " m^2 gives " + std::to_string(count) +
-                                   " people, more than 100000");
+        s.required("density").fail(
+            "density over this region's " + std::to_string(std::llround(polygon_area(region))) +
+            " m^2 gives " + std::to_string(count) + " people, more than 100000");
       }
       for (long long n = 0; n < count; ++n) {
         sim::PersonAttributes probe =
@@ -228,7 +241,8 @@ void Crowd::add_spawns(std::uint64_t seed, sim::Rng& attribute_rng) {
         placed.push_back({*spot, probe.radius});
       }
     } else if (type == "source") {
-      s.check_keys({"type", "region", "rate", "max", "behaviour", "sink", "reaction", "attributes"});
+      s.check_keys(
+          {"type", "region", "rate", "max", "behaviour", "sink", "reaction", "attributes"});
       Source src;
       src.region = region;
       src.rate = s.number("rate", 0.5, 1e-6, 1000);
@@ -258,14 +272,64 @@ void Crowd::add_spawns(std::uint64_t seed, sim::Rng& attribute_rng) {
       const sim::Vec2 parked = centroid(region);
       for (long long n = 0; n < max; ++n) {
         src.pool.push_back(people_.size());
-        add_person(behaviour, reaction, s.where, overrides, parked, std::nullopt, -1, attribute_rng);
+        add_person(behaviour, reaction, s.where, overrides, parked, std::nullopt, -1,
+                   attribute_rng);
         people_.back().source = static_cast<int>(sources_.size());
         initial_.back().active = false;
       }
       sources_.push_back(std::move(src));
     } else {
-      s.required("type").fail("unknown spawn type '" + type + "' (known: region, source)");
+      s.required("type").fail("unknown spawn type '" + type + "' (known: region, replay, source)");
     }
+  }
+}
+
+// One replayed person per track id of the file (or per id of `ids`), each exactly as a person
+// with `behaviour: {type: replay, id: ...}` and the block's other keys.
+void Crowd::add_replay_spawn(const scenarios::Value& s, sim::Rng& attribute_rng) {
+  std::vector<std::string> keys = replay_keys();
+  for (const char* k : {"type", "ids", "reaction", "attributes"}) keys.push_back(k);
+  s.check_keys(keys);
+  const scenarios::Value& file = s.required("file");
+  std::shared_ptr<const Tracks> tracks = replay_tracks(file, behaviour_setup(0.25));
+  std::vector<scenarios::Value> ids;  // each read by the behaviour: an unknown id fails there
+  if (const scenarios::Value* given = s.find("ids")) {
+    if (!given->is_list() || given->list.empty())
+      given->fail("expected a non-empty list of track ids");
+    std::vector<long long> seen;
+    for (const auto& id : given->list) {
+      long long n = id.as_int(-1000000000000LL, 1000000000000LL);
+      if (std::find(seen.begin(), seen.end(), n) != seen.end())
+        id.fail("id " + id.scalar + " is listed twice");
+      seen.push_back(n);
+      ids.push_back(id);
+    }
+  } else {
+    for (const auto& [n, track] : tracks->by_id) {
+      scenarios::Value id;
+      id.kind = scenarios::Value::Kind::kScalar;
+      id.scalar = std::to_string(n);
+      id.where = file.where;
+      id.path = s.path + ".id";
+      ids.push_back(id);
+    }
+  }
+  scenarios::Component behaviour;
+  behaviour.type = "replay";
+  behaviour.where = s.where;
+  behaviour.params = scenarios::Value::empty_map();
+  behaviour.params.where = s.where;
+  behaviour.params.path = s.path;
+  for (const auto& key : replay_keys())
+    if (const scenarios::Value* v = s.find(key)) behaviour.params.map.emplace_back(key, *v);
+  behaviour.params.map.emplace_back("id", scenarios::Value{});
+  const std::string reaction = s.string("reaction", "regular");
+  scenarios::Value overrides;
+  if (const scenarios::Value* a = s.find("attributes")) overrides = *a;
+  for (const auto& id : ids) {
+    behaviour.params.map.back().second = id;
+    add_person(behaviour, reaction, s.where, overrides, sim::Vec2(0, 0), std::nullopt, -1,
+               attribute_rng);
   }
 }
 
@@ -289,13 +353,10 @@ void Crowd::run_sources(const sim::Snapshot& snap, CrowdCommand& cmd, std::vecto
       for (size_t j = 0; j < snap.people.size(); ++j)
         if (cmd.active[j]) others.push_back({snap.people[j].position, attributes_[j].radius});
       const size_t i = src.pool[slot];
-      auto spot = sample_free_point(src.region, attributes_[i].radius, scenario_.map, others, src.rng, 30);
+      auto spot =
+          sample_free_point(src.region, attributes_[i].radius, scenario_.map, others, src.rng, 30);
       if (!spot) break;  // no room now: try again next step
-      BehaviourSetup setup;
-      setup.base_dir = std::filesystem::path(scenario_.source_file).parent_path().string();
-      setup.person_radius = attributes_[i].radius;
-      setup.shared = &shared_;
-      setup.track_cache = &tracks_;
+      BehaviourSetup setup = behaviour_setup(attributes_[i].radius);
       people_[i].behaviour = make_behaviour(src.behaviour, setup);  // fresh state per visit
       cmd.active[i] = true;
       cmd.teleport[i] = *spot;
@@ -317,6 +378,7 @@ CrowdCommand Crowd::step(const sim::Snapshot& snapshot, double dt) {
   for (size_t i = 0; i < n; ++i) cmd.active[i] = snapshot.people[i].active;
   std::vector<bool> fresh(n, false);
   run_sources(snapshot, cmd, fresh);
+  recorded_.clear();
 
   std::vector<Intent> intents(n);
   agents_.assign(n + 1 + zones_.size(), CrowdAgent{});
@@ -329,7 +391,8 @@ CrowdCommand Crowd::step(const sim::Snapshot& snapshot, double dt) {
     a.max_speed = std::max(0.1, 1.5 * attributes_[i].preferred_speed);
     a.preferred_speed = attributes_[i].preferred_speed;
     a.group = p.group;
-    a.group_forces = std::find(standing_group_.begin(), standing_group_.end(), i) == standing_group_.end();
+    a.group_forces =
+        std::find(standing_group_.begin(), standing_group_.end(), i) == standing_group_.end();
     a.ignores_robot = people_[i].reaction.ignores_robot();
     // Pooled people are asked only while present; everyone else always (replay decides itself
     // when its person is present).
@@ -340,6 +403,10 @@ CrowdCommand Crowd::step(const sim::Snapshot& snapshot, double dt) {
     Intent& in = intents[i];
     in = people_[i].behaviour->intent(p, attributes_[i], ctx);
     people_[i].reaction.apply(p, attributes_[i], snapshot.robot, scenario_.map, snapshot.t, in);
+    if (in.recorded) {
+      recorded_.push_back(*in.recorded);
+      recorded_.back().person = static_cast<int>(i);
+    }
     cmd.active[i] = in.active;
     a.preferred_velocity = in.active ? in.velocity : sim::Vec2(0, 0);
   }

@@ -3,9 +3,10 @@
 // and the crowd model behind one object that the episode runner steps. Built from the immutable
 // Scenario and the episode seed; all of its randomness comes from its own seeded streams.
 //
-// People, in index order: those placed by hand (`crowd.people`), then those of `crowd.spawns`
-// count/density blocks, then the pre-allocated pools of `type: source` blocks (inactive until a
-// source activates them; a sink deactivates them and frees the slot).
+// People, in index order: those placed by hand (`crowd.people`), then those of `crowd.spawns` in
+// list order: count/density blocks, `type: replay` blocks (one person per track id, in id order;
+// present while their track is) and the pre-allocated pools of `type: source` blocks (inactive
+// until a source activates them; a sink deactivates them and frees the slot).
 #include <map>
 #include <memory>
 #include <optional>
@@ -40,6 +41,9 @@ class Crowd {
 
   // Phase one of the two-phase update: reads only `snapshot`.
   CrowdCommand step(const sim::Snapshot& snapshot, double dt);
+  // Where the recordings put the replayed people at the end of the last step (empty without
+  // replay); the episode logs it for the drift metric.
+  const std::vector<sim::RecordedPosition>& recorded() const { return recorded_; }
 
  private:
   struct Source;
@@ -49,6 +53,8 @@ class Crowd {
                   sim::Vec2 start, std::optional<double> heading, int group,
                   sim::Rng& attribute_rng, const sim::PersonAttributes* drawn = nullptr);
   void add_spawns(std::uint64_t seed, sim::Rng& attribute_rng);
+  void add_replay_spawn(const scenarios::Value& spawn, sim::Rng& attribute_rng);
+  BehaviourSetup behaviour_setup(double person_radius);
   void run_sources(const sim::Snapshot& snapshot, CrowdCommand& cmd, std::vector<bool>& fresh);
 
   const scenarios::Scenario& scenario_;
@@ -57,13 +63,14 @@ class Crowd {
   std::vector<sim::PersonState> initial_;
   std::vector<Person> people_;
   std::vector<Source> sources_;
-  std::vector<CrowdAgent> zones_;  // conversation o-spaces
+  std::vector<CrowdAgent> zones_;       // conversation o-spaces
   std::vector<size_t> standing_group_;  // members of conversation groups
   std::map<std::string, std::shared_ptr<void>> shared_;
   std::map<std::string, std::shared_ptr<const Tracks>> tracks_;
   std::unique_ptr<CrowdModel> model_;
   std::vector<CrowdAgent> agents_;  // scratch, reused every step
   std::vector<sim::Vec2> velocities_;
+  std::vector<sim::RecordedPosition> recorded_;
 };
 
 // Samples one person's attributes from the crowd's distributions and the person's overrides.

@@ -10,10 +10,19 @@
 
 namespace socnav::sim {
 
+// Where a recording (the replay behaviour) puts a replayed person at a step's time.
+struct RecordedPosition {
+  int person = -1;        // person id
+  Vec2 position{0, 0};    // m
+  bool replaying = true;  // false once the person has switched to the crowd model
+};
+
 struct StepRecord {
   double t = 0;                     // s, time at the end of the step
   RobotState robot;                 // pose, v, w
   std::vector<PersonState> people;  // (n_people) positions, velocities, headings
+  // Replayed people whose recording covers t (empty without replay): the drift metric's input.
+  std::vector<RecordedPosition> recorded;
 };
 
 enum class EventKind { kCollisionPerson, kCollisionWall, kGoalReached, kTimeout };
@@ -29,17 +38,17 @@ struct Event {
 
 // One decision of the policy: what it said, what the robot does, and how long each part took.
 struct DecisionRecord {
-  double t = 0;          // s, when the frame was taken and the policy asked
-  double age = 0;        // s from t until the robot acted on it (policy.latency; 0 without)
-  std::string text;      // the policy's answer in words
-  std::string action;    // canonical action sentence after parsing
-  std::string status;    // "ok", or why not (unparseable, planner timeout -> stop, ...);
-                         // kDroppedDecision when one was still pending (never asked)
+  double t = 0;        // s, when the frame was taken and the policy asked
+  double age = 0;      // s from t until the robot acted on it (policy.latency; 0 without)
+  std::string text;    // the policy's answer in words
+  std::string action;  // canonical action sentence after parsing
+  std::string status;  // "ok", or why not (unparseable, planner timeout -> stop, ...);
+                       // kDroppedDecision when one was still pending (never asked)
   std::string plan_status;
   // A velocity-commanding policy's (v, w) (Decision::direct_velocity; plan_status "direct"), so
   // that the episode can be replayed command for command (socnav.Env.step((v, w))).
   bool direct = false;
-  double v = 0, w = 0;   // m/s, rad/s, before the robot's limits
+  double v = 0, w = 0;                       // m/s, rad/s, before the robot's limits
   std::map<std::string, double> timings_ms;  // stage -> ms (not part of the deterministic log)
 };
 
@@ -55,6 +64,8 @@ struct EpisodeLog {
   std::vector<PersonAttributes> attributes;  // (n_people), fixed for the episode
   Outcome outcome = Outcome::kRunning;
   double dt = 0.05;  // s, physics step
+  // robot.safety: evade: physics steps on which the safety layer replaced the command.
+  int safety_overrides = 0;
 };
 
 }  // namespace socnav::sim
