@@ -1,6 +1,6 @@
 // Outcome and efficiency: success, collisions by kind and fault, timeout, time to goal, path
 // length, SPL, STL, path length ratio, failure to progress, stalled time; decision age and
-// dropped decisions (policy.latency).
+// dropped decisions (policy.latency); the time the safety layer drove (robot.safety).
 #include <algorithm>
 #include <cmath>
 
@@ -141,6 +141,10 @@ void add_decision_metrics(CatalogueBuilder& b) {
             if (d.status == sim::kDroppedDecision) n += 1;
           return n;
         });
+  b.add("safety_override_time", "s", Better::kLower,
+        "time the safety layer replaced the tracker's command (robot.safety: evade); NaN without "
+        "the layer",
+        [](C c) { return c.log.safety_layer ? c.log.safety_overrides * c.log.dt : kNaN; });
 }
 
 }  // namespace socnav::eval::detail

@@ -126,10 +126,26 @@ PerceptionSpec parse_perception(const Value& v) {
   return p;
 }
 
+// robot.safety: none | evade | {type: none|evade, horizon, margin}.
+SafetySpec parse_safety(const Value& v) {
+  SafetySpec s;
+  const Value* type = &v;
+  if (v.is_map()) {
+    v.check_keys({"type", "horizon", "margin"});
+    type = &v.required("type");
+    s.horizon = v.number("horizon", s.horizon, 0.1, 10);
+    s.margin = v.number("margin", s.margin, 0, 1);
+  }
+  if (!type->is_scalar() || (type->as_string() != "none" && type->as_string() != "evade"))
+    type->fail("expected 'none' or 'evade' (or a map with type: and horizon:, margin:)");
+  s.evade = type->as_string() == "evade";
+  return s;
+}
+
 RobotSpec parse_robot(const Value& v) {
   RobotSpec r;
   v.check_keys({"start", "goal", "goal_radius", "radius", "max_speed", "max_angular_speed",
-                "max_acceleration", "max_angular_acceleration", "camera", "perception"});
+                "max_acceleration", "max_angular_acceleration", "camera", "perception", "safety"});
   r.start = parse_pose(v.required("start"));
   r.goal = v.required("goal").as_point();
   r.goal_radius = v.number("goal_radius", r.goal_radius, 0.01, 10);
@@ -141,6 +157,7 @@ RobotSpec parse_robot(const Value& v) {
       v.number("max_angular_acceleration", r.max_angular_acceleration, 0.01, 50);
   if (const Value* cam = v.find("camera")) r.camera = parse_camera(*cam);
   if (const Value* p = v.find("perception")) r.perception = parse_perception(*p);
+  if (const Value* s = v.find("safety")) r.safety = parse_safety(*s);
   return r;
 }
 

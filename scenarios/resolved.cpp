@@ -89,6 +89,14 @@ Value perception(const PerceptionSpec& p) {
   return b.v;
 }
 
+Value safety(const SafetySpec& s) {
+  MapBuilder b;
+  b.add("type", text(s.evade ? "evade" : "none"))
+      .add("horizon", number(s.horizon))
+      .add("margin", number(s.margin));
+  return b.v;
+}
+
 Value policy(const PolicySpec& p) {
   Value v = component("name", p.name, p.params);
   v.map.emplace_back("latency", latency(p.latency));
@@ -153,6 +161,7 @@ Value scenario_to_value(const Scenario& s) {
   // Written only when set, so that the documents (and config hashes) of every scenario from
   // before the perception stage stay as they were.
   if (!r.perception.privileged) robot.add("perception", perception(r.perception));
+  if (r.safety.evade) robot.add("safety", safety(r.safety));
 
   std::vector<Value> people;
   for (const auto& p : s.crowd.people) {

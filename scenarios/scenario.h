@@ -36,6 +36,14 @@ struct PerceptionSpec {
   double id_switch_rate = 0;   // chance a detected person's track id changes, per decision
 };
 
+// robot.safety (docs/planning.md, "Safety layer"): none (the default), or evade: a last-moment
+// layer that overrides the tracker's command when it would lead into a person.
+struct SafetySpec {
+  bool evade = false;
+  double horizon = 1.5;  // s of constant-velocity look-ahead
+  double margin = 0.05;  // m, a predicted gap below this counts as contact
+};
+
 struct RobotSpec {
   sim::Pose2 start;
   sim::Vec2 goal{0, 0};
@@ -47,6 +55,7 @@ struct RobotSpec {
   double max_angular_acceleration = 3.0;  // rad/s^2
   CameraSpec camera;
   PerceptionSpec perception;
+  SafetySpec safety;
 };
 
 // A behaviour or model block as written in YAML; its own module (agents/) interprets and

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "agents/planning/safety.h"
 #include "scenarios/suite.h"
 
 namespace socnav::sim {
@@ -34,6 +35,8 @@ Episode::Episode(const scenarios::Scenario& scenario, const RunOptions& options)
   time_limit_ = std::min(options.max_time > 0 ? options.max_time : scenario.time_limit,
                          scenarios::kMaxEpisodeTime);
   limits_ = limits_from(scenario.robot);
+  if (scenario.robot.safety.evade) walls_ = scenario.map.collision_segments();
+  log_.safety_layer = scenario.robot.safety.evade;
   log_.dt = scenario.physics_dt;
 
   robot_.pose = scenario.robot.start;
@@ -147,12 +150,73 @@ double Episode::latency_of(const agents::Decision& d, double policy_ms) const {
   return 0;
 }
 
+// The people as the robot perceives them now, for the planner and the safety layer: the true
+// state (read in place) unless robot.perception sets a detector. `describe` adds the words
+// action targets are matched against.
+std::vector<agents::PredictedPerson> Episode::predicted_people(bool describe) {
+  const std::vector<PersonState>* people = &people_;
+  const std::vector<PersonAttributes>* attributes = &crowd_->attributes();
+  if (perception_) {
+    const Snapshot& seen = perceived(snapshot());
+    people = &seen.people;
+    attributes = &seen.attributes;
+  }
+  std::vector<agents::PredictedPerson> out;
+  for (size_t i = 0; i < people->size(); ++i) {
+    const PersonState& person = (*people)[i];
+    if (!person.active) continue;
+    const PersonAttributes& at = (*attributes)[i];
+    agents::PredictedPerson p;
+    p.position = person.position;
+    p.velocity = person.velocity;
+    p.radius = at.radius;
+    p.id = person.id;
+    if (describe) {
+      p.description = at.shirt_name + " shirt " + at.trousers_name + " trousers" +
+                      (at.hat ? " hat" : "") + (at.bag ? " bag" : "");
+    }
+    out.push_back(std::move(p));
+  }
+  return out;
+}
+
+// robot.safety: evade. The true people are read every step; a detector's are those of the last
+// decision, moved on at their perceived velocity (the detector runs at the decision rate).
+agents::VelocityCommand Episode::safety_layer(const agents::VelocityCommand& wanted) {
+  const scenarios::SafetySpec& spec = scenario_.robot.safety;
+  if (!spec.evade) return wanted;
+  if (!perception_) {
+    safety_people_ = predicted_people(/*describe=*/false);
+    safety_people_t_ = t_;
+  }
+  std::vector<agents::PredictedPerson> people = safety_people_;
+  for (auto& p : people) p.position = p.at(t_ - safety_people_t_);
+  agents::SafetyConfig config;
+  config.horizon = spec.horizon;
+  config.margin = spec.margin;
+  agents::SafetyScene scene;
+  scene.robot = robot_;
+  scene.limits = limits_;
+  scene.people = &people;
+  scene.walls = &walls_;
+  if (!last_decision_.direct_velocity) scene.plan = &trajectory_;
+  scene.t = t_;
+  std::optional<agents::VelocityCommand> evade = agents::evasive_command(config, scene, wanted);
+  if (!evade) return wanted;
+  ++log_.safety_overrides;
+  return *evade;
+}
+
 // Plans the decision from the state the robot is in now and hands it to the controller.
 void Episode::execute(agents::Decision decision, size_t record, const Snapshot& snap,
                       const Image& frame) {
   last_decision_ = std::move(decision);
   DecisionRecord& rec = log_.decisions[record];
   rec.age = t_ - rec.t;
+  if (perception_ && scenario_.robot.safety.evade) {
+    safety_people_ = predicted_people(/*describe=*/false);
+    safety_people_t_ = t_;
+  }
   if (!last_decision_.direct_velocity) {
     agents::PlanRequest req;
     req.t = t_;
@@ -161,28 +225,7 @@ void Episode::execute(agents::Decision decision, size_t record, const Snapshot& 
     req.goal_radius = scenario_.robot.goal_radius;
     req.action = last_decision_.action;
     req.map = &scenario_.map;
-    // The people as the robot perceives them now: the true state (read in place) unless
-    // robot.perception sets a detector.
-    const std::vector<PersonState>* people = &people_;
-    const std::vector<PersonAttributes>* attributes = &crowd_->attributes();
-    if (perception_) {
-      const Snapshot& seen = perceived(snapshot());
-      people = &seen.people;
-      attributes = &seen.attributes;
-    }
-    for (size_t i = 0; i < people->size(); ++i) {
-      const PersonState& person = (*people)[i];
-      if (!person.active) continue;
-      const PersonAttributes& at = (*attributes)[i];
-      agents::PredictedPerson p;
-      p.position = person.position;
-      p.velocity = person.velocity;
-      p.radius = at.radius;
-      p.id = person.id;
-      p.description = at.shirt_name + " shirt " + at.trousers_name + " trousers" +
-                      (at.hat ? " hat" : "") + (at.bag ? " bag" : "");
-      req.people.push_back(p);
-    }
+    req.people = predicted_people(/*describe=*/true);
     req.limits = limits_;
     req.horizon = std::max(2.0 * scenario_.decision_period, 2.0);
     req.seed = derive_seed(options_.seed, "planner") + static_cast<std::uint64_t>(step_index_);
@@ -217,7 +260,7 @@ void Episode::stage_crowd_and_control(agents::CrowdCommand& crowd_cmd,
         last_decision_.direct_velocity
             ? agents::VelocityCommand{last_decision_.v, last_decision_.w}
             : tracker_.command(robot_, trajectory_, t_ + dt);
-    robot_cmd = agents::limit_command(wanted, robot_, limits_, dt);
+    robot_cmd = agents::limit_command(safety_layer(wanted), robot_, limits_, dt);
   });
 }
 

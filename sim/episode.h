@@ -84,6 +84,8 @@ class Episode {
   void execute(agents::Decision decision, size_t record, const Snapshot& snap, const Image& frame);
   double latency_of(const agents::Decision& d, double policy_ms) const;
   const Snapshot& perceived(const Snapshot& truth);
+  std::vector<agents::PredictedPerson> predicted_people(bool describe);
+  agents::VelocityCommand safety_layer(const agents::VelocityCommand& wanted);
   void stage_terminate();
 
   const scenarios::Scenario& scenario_;
@@ -105,6 +107,10 @@ class Episode {
   agents::RobotLimits limits_;
   agents::Trajectory trajectory_;
   agents::Decision last_decision_;
+  // robot.safety: the people the safety layer predicts from (as at safety_people_t_), the walls.
+  std::vector<agents::PredictedPerson> safety_people_;
+  double safety_people_t_ = 0;
+  std::vector<sim::Segment> walls_;
   // A decision made but not yet acted on (policy.latency): what, its DecisionRecord's index, the
   // snapshot and frame it saw and the step at which the robot starts acting on it.
   struct Pending {

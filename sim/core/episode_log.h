@@ -64,7 +64,9 @@ struct EpisodeLog {
   std::vector<PersonAttributes> attributes;  // (n_people), fixed for the episode
   Outcome outcome = Outcome::kRunning;
   double dt = 0.05;  // s, physics step
-  // robot.safety: evade: physics steps on which the safety layer replaced the command.
+  // robot.safety: whether the safety layer ran, and on how many physics steps it replaced the
+  // tracker's command.
+  bool safety_layer = false;
   int safety_overrides = 0;
 };
 
