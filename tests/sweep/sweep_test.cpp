@@ -204,6 +204,28 @@ TEST(Sweep, OneAndTwoWorkersGiveIdenticalResults) {
   EXPECT_EQ(read_file(w.path("j1/results.csv")), read_file(w.path("j2/results.csv")));
 }
 
+// Issue 18's settings (a noisy detector, latency, the safety layer) draw nothing from
+// scheduling: one and two workers store the same bytes.
+TEST(Sweep, RealismSettingsGiveIdenticalResultsOnAnyWorkerCount) {
+  Workspace w;
+  std::string noisy = kScenario;
+  noisy.replace(noisy.find("name: short_corridor"), 20, "name: noisy_corridor");
+  noisy.insert(noisy.find("  max_speed: 1.0"),
+               "  perception: {position_noise: 0.1, velocity_noise: 0.1, miss_rate: 0.2, "
+               "id_switch_rate: 0.1}\n");
+  w.write("noisy_corridor.yaml", noisy);
+  w.write("realism.yaml",
+          "format: socnav/suite@1\nname: realism\nscenarios: [short_corridor.yaml, "
+          "noisy_corridor.yaml]\nseeds: 2\npolicies: [oracle, goal-straight]\n"
+          "vary:\n  policy.latency: [0, 0.3]\n  robot.safety: [none, evade]\n");
+  scenarios::Suite suite = scenarios::load_suite(w.path("realism.yaml"));
+  ASSERT_EQ(suite.episodes.size(), 2u * 2 * 2 * 2 * 2);
+  sim::run_sweep(suite, options(w.path("j1"), 1));
+  sim::run_sweep(suite, options(w.path("j2"), 2));
+  EXPECT_EQ(dump(w.path("j1")), dump(w.path("j2")));
+  EXPECT_EQ(read_file(w.path("j1/results.csv")), read_file(w.path("j2/results.csv")));
+}
+
 TEST(Sweep, ShardsMergeToTheSameResults) {
   Workspace w;
   sim::run_sweep(w.suite(), options(w.path("whole"), 1));
