@@ -185,12 +185,13 @@ std::vector<agents::PredictedPerson> Episode::predicted_people(bool describe) {
 agents::VelocityCommand Episode::safety_layer(const agents::VelocityCommand& wanted) {
   const scenarios::SafetySpec& spec = scenario_.robot.safety;
   if (!spec.evade) return wanted;
-  if (!perception_) {
-    safety_people_ = predicted_people(/*describe=*/false);
-    safety_people_t_ = t_;
+  std::vector<agents::PredictedPerson> people;
+  if (perception_) {
+    people = safety_people_;
+    for (auto& p : people) p.position = p.at(t_ - safety_people_t_);
+  } else {
+    people = predicted_people(/*describe=*/false);
   }
-  std::vector<agents::PredictedPerson> people = safety_people_;
-  for (auto& p : people) p.position = p.at(t_ - safety_people_t_);
   agents::SafetyConfig config;
   config.horizon = spec.horizon;
   config.margin = spec.margin;

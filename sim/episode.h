@@ -107,7 +107,8 @@ class Episode {
   agents::RobotLimits limits_;
   agents::Trajectory trajectory_;
   agents::Decision last_decision_;
-  // robot.safety: the people the safety layer predicts from (as at safety_people_t_), the walls.
+  // robot.safety: with a detector, the people of the last decision (perceived at
+  // safety_people_t_) the safety layer predicts from; the map's walls.
   std::vector<agents::PredictedPerson> safety_people_;
   double safety_people_t_ = 0;
   std::vector<sim::Segment> walls_;
