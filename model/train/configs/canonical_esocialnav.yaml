@@ -7,7 +7,3 @@ description: >
 scenarios: [../../../scenarios/canonical]
 seeds: 10
 policies: [esocialnav]
-# Every policy drives through the robot's safety layer (docs/planning.md, "Safety layer"): the
-# same robot for all. The scenario files leave it off; drop these lines to measure without it.
-vary:
-  robot.safety: [evade]
