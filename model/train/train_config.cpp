@@ -3,12 +3,11 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
-#include <fstream>
 #include <iterator>
 #include <set>
-#include <sstream>
 
 #include "sim/core/input_error.h"
+#include "sim/core/outside_file.h"
 
 namespace socnav::model::train {
 namespace {
@@ -121,12 +120,15 @@ void read_lora(const Node& parent, LoraSettings& l) {
 
 }  // namespace
 
+// A training config is a page of YAML; anything near this is not one.
+constexpr std::uintmax_t kMaxTrainConfigBytes = 1 << 20;
+
 TrainConfig parse_train_config(const std::string& yaml, const std::string& name) {
   YAML::Node doc;
   try {
     doc = YAML::Load(yaml);
-  } catch (const YAML::ParserException& e) {
-    throw InputError({name, e.mark.line + 1, e.mark.column + 1}, e.msg);
+  } catch (const YAML::Exception& e) {  // parse errors, and nesting too deep to parse
+    throw InputError({name, e.mark.line + 1, e.mark.column + 1}, "malformed YAML: " + e.msg);
   }
   const Node root{doc, "", &name};
   if (!doc.IsMap()) throw InputError({name, 1, 1}, "expected a training config (a YAML map)");
@@ -239,11 +241,8 @@ TrainConfig parse_train_config(const std::string& yaml, const std::string& name)
 }
 
 TrainConfig load_train_config(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError({path, 0, 0}, "cannot open training config");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return parse_train_config(ss.str(), path);
+  // The one reader for outside files: a FIFO, device or folder is one error, not a hang.
+  return parse_train_config(sim::read_outside_file(path, kMaxTrainConfigBytes), path);
 }
 
 }  // namespace socnav::model::train

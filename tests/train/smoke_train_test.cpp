@@ -349,6 +349,16 @@ TEST(TrainConfigFile, BadConfigsNameTheKey) {
   expect_error(head + "foundation: {objective: clip}\n", "foundation.objective");
   expect_error(head + "sft: {action_weight: 0}\n", "sft.action_weight");
   expect_error("format: socnav/train@1\ndata: [d\n", "t.yaml:");
+  expect_error(head + "model: " + std::string(3000, '[') + "\n", "t.yaml:");  // too deep
+  // Not a regular file: one located error, not a hang on a FIFO or a read of /dev/zero.
+  for (const char* path : {"/dev/zero", "/tmp"}) {
+    try {
+      load_train_config(path);
+      FAIL() << "no error for " << path;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
+    }
+  }
   TrainConfig paper = load_train_config(std::string(SOCNAV_SOURCE_DIR) + "/model/train/configs/paper.yaml");
   EXPECT_EQ(paper.sft.optim.epochs, 20);
   EXPECT_DOUBLE_EQ(paper.sft.optim.lr, 5e-5);
