@@ -6,6 +6,7 @@ if(render_sources)
   pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
   find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio)
   socnav_library(render ${CMAKE_CURRENT_SOURCE_DIR})
-  target_link_libraries(render PUBLIC sim_core scenarios PRIVATE PkgConfig::OSMESA ${OpenCV_LIBS})
+  target_link_libraries(render PUBLIC sim_core scenarios PRIVATE PkgConfig::OSMESA
+                        opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio)
   target_include_directories(render SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 endif()

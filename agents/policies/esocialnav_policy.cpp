@@ -143,4 +143,9 @@ std::unique_ptr<Policy> make_esocialnav_policy(const scenarios::PolicySpec& spec
   return std::make_unique<EsocialnavPolicy>(spec, options);
 }
 
+namespace {
+// Links the factory into the registry in every program that links agents_model (policy.h).
+[[maybe_unused]] const bool kRegistered = (set_model_policy_maker(&make_esocialnav_policy), true);
+}  // namespace
+
 }  // namespace socnav::agents

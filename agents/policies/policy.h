@@ -68,4 +68,15 @@ using PolicyFactory = std::function<std::unique_ptr<Policy>(
 void register_policy(const std::string& name, PolicyFactory factory);
 void unregister_policy(const std::string& name);
 
+// Model-backed policies (esocialnav) need libtorch. Their code is the agents_model target,
+// linked only into programs that carry the model (socnav-model, the Python module, the tests);
+// its static initialiser hands the factory to the registry here. Elsewhere (the `socnav` CLI)
+// the names stay known but making one throws: the CLI checks is_model_policy() first and hands
+// the whole command to socnav-model (sim/cli/model_handoff.h).
+bool is_model_policy(const std::string& name);
+bool model_policies_linked();
+using ModelPolicyMaker = std::unique_ptr<Policy> (*)(const scenarios::PolicySpec&,
+                                                     const PolicyOptions&);
+void set_model_policy_maker(ModelPolicyMaker maker);
+
 }  // namespace socnav::agents

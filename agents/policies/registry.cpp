@@ -7,13 +7,16 @@
 
 #include "agents/policies/baselines.h"
 #include "agents/policies/openai_policy.h"
-#include "agents/policies/esocialnav_policy.h"
 #include "agents/policies/oracle.h"
 #include "sim/core/input_error.h"
 #include "sim/core/utf8.h"
 
 namespace socnav::agents {
 namespace {
+
+constexpr const char* kEsocialnav = "esocialnav";
+// Set before main() by agents_model's static initialiser (constant-initialised: no order issue).
+ModelPolicyMaker model_maker = nullptr;
 
 using Factory = std::function<std::unique_ptr<Policy>(
     const scenarios::PolicySpec&, const scenarios::Scenario&, const PolicyOptions&)>;
@@ -27,8 +30,13 @@ const std::vector<std::pair<std::string, Factory>>& factories() {
       {"openai-compatible", [](const auto& spec, const auto&, const auto& options) {
          return make_openai_policy(spec, options);
        }},
-      {"esocialnav", [](const auto& spec, const auto&, const auto& options) {
-         return make_esocialnav_policy(spec, options);
+      {kEsocialnav, [](const auto& spec, const auto&, const auto& options) {
+         if (!model_maker) {
+           throw std::invalid_argument(std::string("policy '") + kEsocialnav +
+                                       "' needs the model, which this program does not link "
+                                       "(socnav hands such commands to socnav-model)");
+         }
+         return model_maker(spec, options);
        }},
       {"oracle", [](const auto& spec, const auto&, const auto&) {
          return make_oracle_policy(spec);
@@ -57,6 +65,10 @@ std::vector<std::pair<std::string, Factory>>& added() {
 }
 
 }  // namespace
+
+bool is_model_policy(const std::string& name) { return name == kEsocialnav; }
+bool model_policies_linked() { return model_maker != nullptr; }
+void set_model_policy_maker(ModelPolicyMaker maker) { model_maker = maker; }
 
 std::vector<std::string> policy_names() {
   std::vector<std::string> names;

@@ -27,3 +27,18 @@ def test_cmake_install_gives_an_importable_package(tmp_path):
                          env=env, cwd=tmp_path)
     path, t = out.stdout.split()
     assert path.startswith(str(site)) and float(t) == pytest.approx(0.5)
+
+
+@pytest.mark.skipif(shutil.which("cmake") is None, reason="cmake is not on PATH")
+def test_cmake_install_gives_socnav_and_its_model_helper(tmp_path):
+    """bin/socnav finds bin/socnav-model next to itself for model commands (docs/startup.md)."""
+    prefix = tmp_path / "prefix"
+    subprocess.run(["cmake", "--install", str(BINARY), "--prefix", str(prefix)], check=True,
+                   capture_output=True)
+    socnav = prefix / "bin" / "socnav"
+    assert socnav.is_file() and (prefix / "bin" / "socnav-model").is_file()
+    out = subprocess.run([str(socnav), "--version"], check=True, capture_output=True, text=True)
+    assert out.stdout.startswith("socnav")
+    out = subprocess.run([str(socnav), "eval-model", "--help"], check=True, capture_output=True,
+                         text=True, cwd=tmp_path)
+    assert "--model" in out.stdout

@@ -11,6 +11,7 @@
 #include "sim/cli/option_ranges.h"
 #include "render/ego_renderer.h"
 #include "sim/cli/frame_renderer.h"
+#include "sim/cli/model_handoff.h"
 #include "sim/dataset/exporter.h"
 
 namespace socnav::cli {
@@ -61,6 +62,7 @@ sim::dataset::DatasetRenderer dataset_renderer(std::uint64_t noise_seed) {
 }
 
 int run(DatasetArgs& a) {
+  hand_off_if_model_policy({a.options.teacher, a.options.driver});
   if (a.dpo == "all") a.options.dpo_scope = sim::dataset::DpoScope::kAll;
   else if (a.dpo == "action") a.options.dpo_scope = sim::dataset::DpoScope::kAction;
   else throw UsageError("--dpo must be 'action' or 'all', not '" + a.dpo + "'");

@@ -12,6 +12,7 @@
 #include "sim/cli/command.h"
 #include "sim/cli/option_ranges.h"
 #include "sim/cli/frame_renderer.h"
+#include "sim/cli/model_handoff.h"
 #include "sim/episode.h"
 
 namespace socnav::cli {
@@ -32,6 +33,7 @@ int run(const RenderArgs& a) {
   if (!(a.t >= 0) || !std::isfinite(a.t))
     throw UsageError("--t must be a time >= 0 s (got " + std::to_string(a.t) + ")");
   scenarios::Scenario scenario = scenarios::load_scenario(a.scenario);
+  hand_off_if_model_policy({a.policy.empty() ? scenario.policy.name : a.policy});
   sim::RunOptions options;
   options.policy = a.policy;
   options.seed = a.seed;

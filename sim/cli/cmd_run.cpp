@@ -8,6 +8,7 @@
 #include "scenarios/scenario.h"
 #include "sim/cli/command.h"
 #include "sim/cli/frame_renderer.h"
+#include "sim/cli/model_handoff.h"
 #include "sim/cli/option_ranges.h"
 #include "sim/episode.h"
 #include "sim/episode_output.h"
@@ -35,6 +36,7 @@ struct RunArgs {
 int run(const RunArgs& a) {
   eval::metric_profile(a.metrics_profile);  // unknown names fail before the episode runs
   scenarios::Scenario scenario = scenarios::load_scenario(a.scenario);
+  hand_off_if_model_policy({a.policy.empty() ? scenario.policy.name : a.policy});
   sim::prepare_output_folder(a.out);  // a file or an unwritable place fails before the episode
   sim::RunOptions options;
   options.policy = a.policy;

@@ -6,6 +6,7 @@
 #include "eval/metrics.h"
 #include "sim/cli/command.h"
 #include "sim/cli/frame_renderer.h"
+#include "sim/cli/model_handoff.h"
 #include "sim/cli/option_ranges.h"
 #include "sim/results_db.h"
 #include "sim/sweep.h"
@@ -60,6 +61,9 @@ int run(const SweepArgs& a) {
   if (!parse_shard(a.shard, &shard_index, &shard_count))
     throw UsageError("--shard: " + shard_expected(a.shard));
   scenarios::Suite suite = scenarios::load_suite(a.suite);
+  std::vector<std::string> policies;
+  for (const auto& e : suite.episodes) policies.push_back(e.policy);
+  hand_off_if_model_policy(policies);
   sim::SweepOptions o;
   o.jobs = a.jobs;
   o.out_dir = a.out;

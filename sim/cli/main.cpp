@@ -1,8 +1,11 @@
-// The socnav binary: one CLI11 app, every subcommand registered by its own file.
+// The socnav and socnav-model binaries: one CLI11 app, every subcommand registered by its own
+// file; socnav hands model commands to socnav-model (sim/cli/model_handoff.h).
 #include <cstdio>
 #include <iostream>
 
+#include "agents/policies/policy.h"
 #include "sim/cli/command.h"
+#include "sim/cli/model_handoff.h"
 #include "sim/core/input_error.h"
 
 namespace socnav::cli {
@@ -16,6 +19,16 @@ std::vector<CommandEntry>& command_registry() {
 
 int main(int argc, char** argv) {
   using namespace socnav;
+  cli::remember_argv(argc, argv);
+  const bool has_model = agents::model_policies_linked();
+  if (!has_model && cli::is_model_command(argc, argv)) {
+    try {
+      cli::hand_off_to_model();
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "socnav: error: %s\n", e.what());
+      return 1;
+    }
+  }
   CLI::App app{"socnav: closed-loop social-navigation simulator"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "socnav 0.1.0");
@@ -30,6 +43,10 @@ int main(int argc, char** argv) {
     auto subs = app.get_subcommands({});
     if (subs.size() > before) runners.emplace_back(subs.back(), std::move(run));
   }
+  // Listed in --help; never run here (handed off above).
+  if (!has_model)
+    for (const auto& name : cli::model_commands())
+      app.add_subcommand(name, "(needs the model: runs in socnav-model)")->allow_extras();
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -90,7 +90,7 @@ foreach(t ${SOCNAV_FUZZ_TARGETS})
   string(APPEND target_list "X(${t})")
 endforeach()
 add_executable(test_fuzz_smoke ${smoke_sources})
-target_link_libraries(test_fuzz_smoke PRIVATE sim)
+target_link_libraries(test_fuzz_smoke PRIVATE sim model)  # model: the safetensors target
 target_compile_definitions(test_fuzz_smoke PRIVATE "SOCNAV_FUZZ_TARGET_LIST=${target_list}"
   SOCNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}" SOCNAV_BINARY_DIR="${PROJECT_BINARY_DIR}")
 add_test(NAME test_fuzz_smoke COMMAND test_fuzz_smoke WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})

@@ -1,0 +1,65 @@
+#include "sim/cli/model_handoff.h"
+
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <stdexcept>
+
+#include "agents/policies/policy.h"
+
+namespace socnav::cli {
+namespace {
+
+std::vector<char*>& saved_argv() {
+  static std::vector<char*> argv;
+  return argv;
+}
+
+}  // namespace
+
+const std::vector<std::string>& model_commands() {
+  static const std::vector<std::string> kModelCommands = {"ask", "eval-model", "serve", "train"};
+  return kModelCommands;
+}
+
+bool is_model_command(int argc, char** argv) {
+  if (argc < 2) return false;
+  const std::string command = argv[1];
+  if (command == "bench") return argc >= 3 && std::string(argv[2]) == "model";
+  for (const auto& name : model_commands())
+    if (name == command) return true;
+  return false;
+}
+
+void remember_argv(int argc, char** argv) { saved_argv().assign(argv, argv + argc); }
+
+std::string model_executable_path() {
+  std::error_code ec;
+  const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe", ec);
+  return (ec ? std::filesystem::path("socnav-model") : self.parent_path() / "socnav-model")
+      .string();
+}
+
+void hand_off_to_model() {
+  if (agents::model_policies_linked()) return;
+  const std::string path = model_executable_path();
+  std::vector<char*> argv = saved_argv();
+  if (argv.empty()) throw std::runtime_error("hand_off_to_model: remember_argv() was not called");
+  argv[0] = const_cast<char*>(path.c_str());
+  argv.push_back(nullptr);
+  std::fflush(nullptr);  // nothing buffered may be lost or printed twice
+  execv(path.c_str(), argv.data());
+  // Only returns on failure.
+  throw std::runtime_error("this command needs the model, which runs in " + path + ": " +
+                           std::strerror(errno) + " (build or install the socnav-model target)");
+}
+
+void hand_off_if_model_policy(const std::vector<std::string>& policies) {
+  for (const auto& p : policies)
+    if (agents::is_model_policy(p)) return hand_off_to_model();
+}
+
+}  // namespace socnav::cli
