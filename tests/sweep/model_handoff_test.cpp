@@ -24,7 +24,8 @@ const std::string kBin = SOCNAV_BINARY_DIR;
 
 // Runs a shell command; returns its exit code and fills `output` (stdout + stderr).
 int shell(const std::string& command, std::string* output) {
-  const fs::path log = fs::temp_directory_path() / ("socnav_handoff_" + std::to_string(getpid()));
+  const fs::path log =
+      fs::temp_directory_path() / ("socnav_handoff_log_" + std::to_string(getpid()));
   const int rc = std::system((command + " > " + log.string() + " 2>&1").c_str());
   std::ifstream in(log);
   std::stringstream s;
@@ -37,8 +38,8 @@ int shell(const std::string& command, std::string* output) {
 TEST(ModelHandoff, SocnavLinksNoTorchAndOnlyTheOpenCvModulesItUses) {
   std::string libs;
   ASSERT_EQ(shell("ldd " + kBin + "/socnav", &libs), 0) << libs;
-  for (const char* unwanted :
-       {"libtorch", "libc10", "opencv_dnn", "opencv_highgui", "libQt5", "libgdal"})
+  // (libgdal still comes with Debian's opencv_imgcodecs: docs/startup.md.)
+  for (const char* unwanted : {"libtorch", "libc10", "opencv_dnn", "opencv_highgui", "libQt5"})
     EXPECT_EQ(libs.find(unwanted), std::string::npos) << unwanted << " in\n" << libs;
   std::string model_libs;
   ASSERT_EQ(shell("ldd " + kBin + "/socnav-model", &model_libs), 0) << model_libs;
@@ -79,8 +80,9 @@ TEST(ModelHandoff, ModelCommandsAndModelPoliciesRunInSocnavModel) {
     ASSERT_EQ(a.metrics.size(), b.metrics.size());
     for (size_t m = 0; m < a.metrics.size(); ++m) {
       EXPECT_EQ(a.metrics[m].first, b.metrics[m].first);
-      if (!(std::isnan(a.metrics[m].second) && std::isnan(b.metrics[m].second)))
+      if (!(std::isnan(a.metrics[m].second) && std::isnan(b.metrics[m].second))) {
         EXPECT_EQ(a.metrics[m].second, b.metrics[m].second) << a.key << " " << a.metrics[m].first;
+      }
     }
   }
   fs::remove_all(dir);
