@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <set>
 #include <sstream>
@@ -426,7 +427,13 @@ StageResult skipped(const std::string& stage, const fs::path& dir, const RunOpti
   std::ifstream in(dir / "done.json");
   if (in) {
     auto j = nlohmann::json::parse(in, nullptr, false);
-    if (j.is_object()) r.steps = j.value("steps", 0L), r.final_loss = j.value("final_loss", 0.0);
+    if (j.is_object()) {
+      r.steps = j.value("steps", 0L);
+      // A stage resumed after its last logged epoch has no final loss: null in done.json.
+      const auto loss = j.find("final_loss");
+      r.final_loss = loss != j.end() && loss->is_number() ? loss->get<double>()
+                                                          : std::numeric_limits<double>::quiet_NaN();
+    }
   }
   return r;
 }

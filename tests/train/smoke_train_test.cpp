@@ -121,6 +121,20 @@ TEST(SmokeTraining, EveryStageRunsAndTheModelAnswers) {
   EXPECT_TRUE(std::isfinite(s.final_loss));
   // A finished stage is not retrained.
   EXPECT_TRUE(train_sft(c, quiet()).skipped);
+  // A stage resumed after its last logged epoch records no final loss (null): still skipped.
+  {
+    const fs::path done = out / "foundation" / "done.json";
+    std::string text = slurp(done);
+    const size_t at = text.find("\"final_loss\"");
+    ASSERT_NE(at, std::string::npos);
+    const size_t end = text.find_first_of(",}", at);
+    text.replace(at, end - at, "\"final_loss\": null");
+    std::ofstream(done) << text;
+    StageResult again = train_foundation(c, quiet());
+    EXPECT_TRUE(again.skipped);
+    EXPECT_EQ(again.steps, 6);
+    EXPECT_TRUE(std::isnan(again.final_loss));
+  }
   for (const char* loss : {"paper", "standard"}) {
     c.dpo.loss = loss;
     StageResult d = train_dpo(c, quiet());
