@@ -2,29 +2,19 @@
 // YAML forms and their errors, and no change at all without it.
 #include <gtest/gtest.h>
 
-#include <fstream>
-#include <sstream>
-
 #include "eval/metrics.h"
 #include "scenarios/scenario.h"
 #include "sim/episode.h"
 #include "sim/episode_output.h"
+#include "tests/unit/canonical_text.h"
 
 namespace socnav {
 namespace {
 
 // frontal_approach (decisions every 0.5 s, dt 0.05 s) with `latency: VALUE` in its policy block.
 std::string frontal_with(const std::string& latency) {
-  std::ifstream in(std::string(SOCNAV_SOURCE_DIR) + "/scenarios/canonical/frontal_approach.yaml");
-  std::stringstream text;
-  text << in.rdbuf();
-  std::string yaml = text.str();
-  if (!latency.empty()) {
-    size_t at = yaml.find("\npolicy:");
-    EXPECT_NE(at, std::string::npos);
-    yaml.insert(at + 8, "\n  latency: " + latency);
-  }
-  return yaml;
+  return testing_support::canonical_with("frontal_approach", "policy",
+                                         latency.empty() ? "" : "latency: " + latency);
 }
 
 sim::EpisodeResult run(const std::string& latency, const std::string& policy = "oracle") {

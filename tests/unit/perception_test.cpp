@@ -5,8 +5,6 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <fstream>
-#include <sstream>
 #include <thread>
 
 #include "agents/perception/perception.h"
@@ -14,22 +12,15 @@
 #include "sim/core/input_error.h"
 #include "sim/episode.h"
 #include "sim/episode_output.h"
+#include "tests/unit/canonical_text.h"
 
 namespace socnav {
 namespace {
 
 // A scenario with `perception: VALUE` in its robot block (empty: none written).
 std::string with_perception(const std::string& file, const std::string& perception) {
-  std::ifstream in(std::string(SOCNAV_SOURCE_DIR) + "/scenarios/canonical/" + file + ".yaml");
-  std::stringstream text;
-  text << in.rdbuf();
-  std::string yaml = text.str();
-  if (!perception.empty()) {
-    size_t at = yaml.find("\nrobot:");
-    EXPECT_NE(at, std::string::npos);
-    yaml.insert(at + 7, "\n  perception: " + perception);
-  }
-  return yaml;
+  return testing_support::canonical_with(file, "robot",
+                                         perception.empty() ? "" : "perception: " + perception);
 }
 
 scenarios::Scenario scenario(const std::string& perception,

@@ -3,14 +3,15 @@
 // not with it), its metric, and the YAML forms and their errors.
 #include <gtest/gtest.h>
 
-#include <fstream>
-#include <sstream>
+#include <cmath>
+#include <limits>
 
 #include "agents/planning/safety.h"
 #include "eval/metrics.h"
 #include "scenarios/scenario.h"
 #include "sim/episode.h"
 #include "sim/episode_output.h"
+#include "tests/unit/canonical_text.h"
 
 namespace socnav {
 namespace {
@@ -79,16 +80,8 @@ TEST(SafetyLayer, NeverEscapesIntoAWall) {
 
 // frontal_approach: one person walks straight at the robot down a corridor.
 std::string frontal_with_safety(const std::string& safety) {
-  std::ifstream in(std::string(SOCNAV_SOURCE_DIR) + "/scenarios/canonical/frontal_approach.yaml");
-  std::stringstream text;
-  text << in.rdbuf();
-  std::string yaml = text.str();
-  if (!safety.empty()) {
-    size_t at = yaml.find("\nrobot:");
-    EXPECT_NE(at, std::string::npos);
-    yaml.insert(at + 7, "\n  safety: " + safety);
-  }
-  return yaml;
+  return testing_support::canonical_with("frontal_approach", "robot",
+                                         safety.empty() ? "" : "safety: " + safety);
 }
 
 struct StopRun {
