@@ -32,10 +32,6 @@ void add_impact_metrics(CatalogueBuilder& b);
 void add_decision_metrics(CatalogueBuilder& b);  // metrics_outcome.cpp, last in the catalogue
 // Shared by families.
 double heading_change(const MetricContext& c);  // rad, sum of |wrap(dtheta)|
-// Time (s) until two discs with combined radius `radius` touch, moving with constant relative
-// velocity; 0 when already touching, +inf when they never meet. d = other - self position,
-// r = other - self velocity.
-double time_to_contact(const sim::Vec2& d, const sim::Vec2& r, double radius);
 
 // Social-force sums of an episode (HuNavSim terms), each step weighted by w.
 struct ForceSums {

@@ -105,17 +105,6 @@ const std::vector<double>& wall_clearances(C c) {
 
 }  // namespace
 
-double time_to_contact(const sim::Vec2& d, const sim::Vec2& r, double radius) {
-  double cc = d.dot(d) - radius * radius;
-  if (cc <= 0) return 0;
-  double a = r.dot(r), bb = 2 * d.dot(r);
-  if (a < 1e-12) return kInf;
-  double disc = bb * bb - 4 * a * cc;
-  if (disc < 0) return kInf;
-  double tau = (-bb - std::sqrt(disc)) / (2 * a);
-  return tau >= 0 ? tau : kInf;
-}
-
 void add_safety_metrics(CatalogueBuilder& b) {
   b.set_family("safety");
   b.add("min_distance_to_people", "m", Better::kHigher, "min over t, k of d_s, clamped at 0",
@@ -173,7 +162,7 @@ void add_safety_metrics(CatalogueBuilder& b) {
           double m = kInf;
           for (size_t i = 0; i < c.steps(); ++i)
             c.for_people(i, [&](size_t k, const sim::PersonState& p) {
-              m = std::min(m, time_to_contact(p.position - c.robot[i + 1].p,
+              m = std::min(m, sim::time_to_contact(p.position - c.robot[i + 1].p,
                                               p.velocity - c.robot[i + 1].velocity(),
                                               c.info.robot_radius + c.person_radius(k)));
             });

@@ -163,18 +163,6 @@ struct ReplaySpec {
   double switch_ttc = 0;       // s; 0: never hand over for time to collision
 };
 
-// Time (s) until two discs `radius` apart (sum of radii) touch at constant relative velocity;
-// 0 when touching, +inf when they never meet. d = other - self position, r = other - self velocity.
-double time_to_contact(const Vec2& d, const Vec2& r, double radius) {
-  const double c = d.squaredNorm() - radius * radius;
-  if (c <= 0) return 0;
-  const double a = r.squaredNorm(), b = d.dot(r);
-  if (a < 1e-12 || b >= 0) return std::numeric_limits<double>::infinity();
-  const double disc = b * b - a * c;
-  if (disc < 0) return std::numeric_limits<double>::infinity();
-  return (-b - std::sqrt(disc)) / a;
-}
-
 // Plays a recorded track (position set every step). It hands the person over to the crowd model
 // for good once the robot comes within switch_distance, or the constant-velocity time to collision
 // (recorded velocity against the robot's) drops below switch_ttc; the person then heads for the
@@ -226,7 +214,7 @@ class ReplayBehaviour : public Behaviour {
     if (spec_.switch_ttc <= 0) return false;
     const Vec2 robot_velocity =
         robot.v * Vec2(std::cos(robot.pose.theta), std::sin(robot.pose.theta));
-    return time_to_contact(d, robot_velocity - recorded_velocity, attr.radius + robot.radius) <
+    return sim::time_to_contact(d, robot_velocity - recorded_velocity, attr.radius + robot.radius) <
            spec_.switch_ttc;
   }
 

@@ -20,6 +20,11 @@ struct Pose2 {
 // Wraps an angle to (-pi, pi].
 double wrap_angle(double a);
 
+// Time (s) until two discs with combined radius `radius` touch, moving with constant relative
+// velocity; 0 when already touching, +inf when they never meet. d = other - self position,
+// r = other - self velocity.
+double time_to_contact(const Vec2& d, const Vec2& r, double radius);
+
 struct Rgb {
   std::uint8_t r = 128, g = 128, b = 128;
   bool operator==(const Rgb& o) const { return r == o.r && g == o.g && b == o.b; }
