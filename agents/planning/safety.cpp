@@ -45,8 +45,8 @@ double clearance(const SafetyConfig& config, const SafetyScene& scene, const Gap
   return people;
 }
 
-double clearance_of_command(const SafetyConfig& config, const SafetyScene& scene,
-                            const Gaps& now, const VelocityCommand& command) {
+double clearance_of_command(const SafetyConfig& config, const SafetyScene& scene, const Gaps& now,
+                            const VelocityCommand& command) {
   sim::RobotState state = scene.robot;
   // Called with k = 1, 2, ... in order: each call advances the robot one rollout step.
   return clearance(config, scene, now, [&](int) {
@@ -77,8 +77,7 @@ double predicted_clearance_of_plan(const SafetyConfig& config, const SafetyScene
   return clearance_of_plan(config, scene, gaps_now(scene));
 }
 
-std::optional<VelocityCommand> evasive_command(const SafetyConfig& config,
-                                               const SafetyScene& scene,
+std::optional<VelocityCommand> evasive_command(const SafetyConfig& config, const SafetyScene& scene,
                                                const VelocityCommand& wanted) {
   if (scene.people->empty()) return std::nullopt;
   // The gaps where the robot is, computed once for the wanted path and every candidate.
@@ -98,8 +97,7 @@ std::optional<VelocityCommand> evasive_command(const SafetyConfig& config,
       // Room beyond `room` does not matter; among equals, stay closest to the wanted command.
       const double room = std::min(clearance_of_command(config, scene, now, c), config.room);
       const double change = std::abs(c.v - wanted.v) + 0.3 * std::abs(c.w - wanted.w);
-      if (!best || room > best_room + 1e-9 ||
-          (room > best_room - 1e-9 && change < best_change)) {
+      if (!best || room > best_room + 1e-9 || (room > best_room - 1e-9 && change < best_change)) {
         best = c;
         best_room = room;
         best_change = change;
