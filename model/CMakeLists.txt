@@ -26,12 +26,12 @@ target_link_libraries(model_io PUBLIC sim_core nlohmann_json::nlohmann_json PRIV
 find_package(PNG REQUIRED)
 target_link_libraries(model_io PRIVATE PNG::PNG yaml-cpp)
 # GPT-2 pre-tokeniser regex (PCRE2, UTF + Unicode properties), cpp-httplib for `socnav serve` and
-# the API client, and OpenCV's codecs for the PNG frames that cross HTTP.
+# the API client, and libjpeg for the JPEG frames that cross HTTP (PNG: libpng above). Not
+# OpenCV's codecs: Debian's imgcodecs loads GDAL and 140 libraries, 230 ms at every start.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(SOCNAV_MODEL_IO REQUIRED IMPORTED_TARGET libpcre2-8 cpp-httplib)
-find_package(OpenCV REQUIRED COMPONENTS core imgcodecs)
-target_link_libraries(model_io PRIVATE PkgConfig::SOCNAV_MODEL_IO opencv_core opencv_imgcodecs)
-target_include_directories(model_io SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+find_package(JPEG REQUIRED)
+target_link_libraries(model_io PRIVATE PkgConfig::SOCNAV_MODEL_IO JPEG::JPEG)
 # SentencePiece lives in its own dlmopen()ed module: libsentencepiece embeds a protobuf-lite
 # copy that crashes any process also loading libtorch's libprotobuf (spm_shim.h).
 pkg_check_modules(SOCNAV_SENTENCEPIECE REQUIRED IMPORTED_TARGET sentencepiece)

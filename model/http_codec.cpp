@@ -1,8 +1,11 @@
 // Base64, PNG and image decoding for HTTP frames. See http_codec.h.
 #include "model/http_codec.h"
 
-#include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
+// jpeglib.h needs <cstdio> first.
+#include <cstdio>
+#include <csetjmp>
+#include <jpeglib.h>
+
 #include <stdexcept>
 #include <vector>
 
@@ -22,6 +25,48 @@ int base64_value(unsigned char c) {
   if (c == '+' || c == '-') return 62;  // '-' and '_': the URL-safe alphabet
   if (c == '/' || c == '_') return 63;
   return -1;
+}
+
+// libjpeg reports fatal errors through error_exit, which must not return: jump back to
+// decode_jpeg. Warnings (a truncated but decodable file) are not printed either.
+struct JpegError {
+  jpeg_error_mgr manager;
+  std::jmp_buf jump;
+};
+
+[[noreturn]] void jpeg_error_exit(j_common_ptr info) {
+  std::longjmp(reinterpret_cast<JpegError*>(info->err)->jump, 1);
+}
+
+// JPEG bytes to 8-bit RGB through libjpeg(-turbo), into *out; false when they do not decode
+// (CMYK included). The EXIF orientation tag is not applied: a frame is used as stored. Only
+// trivially destructible locals live here, so a longjmp from libjpeg skips no destructor.
+bool decode_jpeg(const std::string& bytes, sim::Image* out) {
+  jpeg_decompress_struct info{};
+  JpegError error{};
+  info.err = jpeg_std_error(&error.manager);
+  error.manager.error_exit = jpeg_error_exit;
+  error.manager.output_message = [](j_common_ptr) {};
+  if (setjmp(error.jump)) {
+    jpeg_destroy_decompress(&info);
+    return false;
+  }
+  jpeg_create_decompress(&info);
+  jpeg_mem_src(&info, reinterpret_cast<const unsigned char*>(bytes.data()),
+               static_cast<unsigned long>(bytes.size()));
+  jpeg_read_header(&info, TRUE);
+  info.out_color_space = JCS_RGB;
+  jpeg_start_decompress(&info);
+  out->width = static_cast<int>(info.output_width);
+  out->height = static_cast<int>(info.output_height);
+  out->rgb.resize(static_cast<size_t>(out->width) * out->height * 3);
+  while (info.output_scanline < info.output_height) {
+    JSAMPROW row = &out->rgb[static_cast<size_t>(info.output_scanline) * out->width * 3];
+    jpeg_read_scanlines(&info, &row, 1);
+  }
+  jpeg_finish_decompress(&info);
+  jpeg_destroy_decompress(&info);
+  return true;
 }
 
 }  // namespace
@@ -81,19 +126,8 @@ std::string encode_png(const sim::Image& image) {
   if (image.width <= 0 || image.height <= 0 ||
       image.rgb.size() != static_cast<size_t>(image.width) * image.height * 3)
     throw std::invalid_argument("encode_png: empty or inconsistent image");
-  cv::Mat bgr(image.height, image.width, CV_8UC3);
-  for (int y = 0; y < image.height; ++y) {
-    const std::uint8_t* src = image.pixel(0, y);
-    uchar* dst = bgr.ptr(y);
-    for (int x = 0; x < image.width; ++x, src += 3, dst += 3) {
-      dst[0] = src[2];
-      dst[1] = src[1];
-      dst[2] = src[0];
-    }
-  }
-  std::vector<uchar> buf;
-  if (!cv::imencode(".png", bgr, buf)) throw std::runtime_error("encode_png: OpenCV failed");
-  return std::string(buf.begin(), buf.end());
+  const std::vector<unsigned char> bytes = train::encode_png(image);
+  return std::string(bytes.begin(), bytes.end());
 }
 
 ImageHeader read_image_header(const std::string& bytes, const std::string& what) {
@@ -154,8 +188,7 @@ sim::Image decode_image(const std::string& bytes, const std::string& what, long 
                                 std::to_string(header.height) + " is larger than allowed (" +
                                 std::to_string(max_pixels) + " pixels)");
   if (header.format == "png") {
-    // libpng through model/train/png_image: errors come back as exceptions, nothing is printed
-    // (OpenCV lets libpng write "libpng error: ..." to stderr first).
+    // libpng through model/train/png_image: errors come back as exceptions, nothing is printed.
     sim::Image out;
     try {
       out = train::decode_png(std::vector<unsigned char>(bytes.begin(), bytes.end()), what);
@@ -166,31 +199,11 @@ sim::Image decode_image(const std::string& bytes, const std::string& what, long 
       throw std::invalid_argument(what + ": decoded size differs from the png header");
     return out;
   }
-  std::vector<uchar> buf(bytes.begin(), bytes.end());
-  cv::Mat bgr;
-  try {
-    bgr = cv::imdecode(buf, cv::IMREAD_COLOR);
-  } catch (const cv::Exception& e) {
-    throw std::invalid_argument(what + ": not a readable image (" + e.what() + ")");
-  }
-  if (bgr.empty()) throw std::invalid_argument(what + ": not a readable image (corrupt " + header.format + ")");
-  const bool same = bgr.cols == header.width && bgr.rows == header.height;
-  const bool turned = bgr.cols == header.height && bgr.rows == header.width;  // EXIF orientation
-  if (!same && !turned)  // never larger than checked above
-    throw std::invalid_argument(what + ": decoded size differs from the " + header.format + " header");
   sim::Image out;
-  out.width = bgr.cols;
-  out.height = bgr.rows;
-  out.rgb.resize(static_cast<size_t>(out.width) * out.height * 3);
-  for (int y = 0; y < bgr.rows; ++y) {
-    const uchar* src = bgr.ptr(y);
-    std::uint8_t* dst = &out.rgb[static_cast<size_t>(y) * out.width * 3];
-    for (int x = 0; x < bgr.cols; ++x, src += 3, dst += 3) {
-      dst[0] = src[2];
-      dst[1] = src[1];
-      dst[2] = src[0];
-    }
-  }
+  if (!decode_jpeg(bytes, &out))
+    throw std::invalid_argument(what + ": not a readable image (a corrupt or CMYK jpeg)");
+  if (out.width != header.width || out.height != header.height)  // never larger than checked
+    throw std::invalid_argument(what + ": decoded size differs from the jpeg header");
   return out;
 }
 

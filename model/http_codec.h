@@ -1,6 +1,6 @@
 #pragma once
 // Encodings for frames that cross HTTP (and the CLI): base64, PNG, and image decoding (PNG and
-// JPEG, size-checked from the header, then OpenCV's codecs). Torch-free.
+// JPEG, size-checked from the header, then libpng or libjpeg). Torch-free and OpenCV-free.
 #include <cstddef>
 #include <cstdint>
 #include <string>
@@ -33,7 +33,7 @@ struct ImageHeader {
 ImageHeader read_image_header(const std::string& bytes, const std::string& what = "image");
 
 // PNG or JPEG to RGB: the header is read and width x height checked against max_pixels first,
-// then OpenCV decodes. Throws std::invalid_argument naming `what` when the bytes are not such an
+// then libpng or libjpeg decodes (a JPEG's EXIF orientation is not applied). Throws std::invalid_argument naming `what` when the bytes are not such an
 // image, are too large or do not decode. The one image path of `socnav serve` and `socnav ask`.
 sim::Image decode_image(const std::string& bytes, const std::string& what = "image",
                         long max_pixels = kMaxImagePixels);

@@ -18,8 +18,9 @@ endif()
 set(socnav_py_dir ${PROJECT_BINARY_DIR}/python/socnav)
 # One binding file plus the CLI's frame renderer (the same egocentric frames as `socnav run`).
 pybind11_add_module(socnav_python MODULE NO_EXTRAS socnav_module.cpp
-                    ${PROJECT_SOURCE_DIR}/sim/cli/frame_renderer.cpp)
-target_link_libraries(socnav_python PRIVATE sim agents_model)  # agents_model: the esocialnav policy
+                    ${PROJECT_SOURCE_DIR}/sim/cli/frame_renderer.cpp
+                    ${PROJECT_SOURCE_DIR}/sim/cli/renderer_link.cpp)
+target_link_libraries(socnav_python PRIVATE sim agents_model render)  # agents_model: the esocialnav policy
 set_target_properties(socnav_python PROPERTIES OUTPUT_NAME _socnav
                       LIBRARY_OUTPUT_DIRECTORY ${socnav_py_dir})
 # The pure-Python part is copied next to the module on every build.

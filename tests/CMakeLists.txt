@@ -15,7 +15,7 @@ foreach(dir ${test_dirs})
     continue()
   endif()
   add_executable(test_${area} ${sources})
-  target_link_libraries(test_${area} PRIVATE sim agents_model GTest::gtest GTest::gtest_main GTest::gmock)
+  target_link_libraries(test_${area} PRIVATE sim agents_model render GTest::gtest GTest::gtest_main GTest::gmock)
   target_compile_definitions(test_${area} PRIVATE
     SOCNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}" SOCNAV_BINARY_DIR="${PROJECT_BINARY_DIR}")
   # One ctest entry per executable, not per test case: every test process loads libtorch,

@@ -74,6 +74,9 @@ void unregister_policy(const std::string& name);
 // the names stay known but making one throws: the CLI checks is_model_policy() first and hands
 // the whole command to socnav-model (sim/cli/model_handoff.h).
 bool is_model_policy(const std::string& name);
+// Built-in policies that look at camera frames (needs_image()): the renderer that draws them is
+// linked where the model is, so the `socnav` CLI hands these to socnav-model too.
+bool is_camera_policy(const std::string& name);
 bool model_policies_linked();
 using ModelPolicyMaker = std::unique_ptr<Policy> (*)(const scenarios::PolicySpec&,
                                                      const PolicyOptions&);

@@ -15,6 +15,7 @@ namespace socnav::agents {
 namespace {
 
 constexpr const char* kEsocialnav = "esocialnav";
+constexpr const char* kOpenaiCompatible = "openai-compatible";
 // Set before main() by agents_model's static initialiser (constant-initialised: no order issue).
 ModelPolicyMaker model_maker = nullptr;
 
@@ -27,7 +28,7 @@ const std::vector<std::pair<std::string, Factory>>& factories() {
          return make_goal_straight_policy(spec);
        }},
       {"stop", [](const auto&, const auto&, const auto&) { return make_stop_policy(); }},
-      {"openai-compatible", [](const auto& spec, const auto&, const auto& options) {
+      {kOpenaiCompatible, [](const auto& spec, const auto&, const auto& options) {
          return make_openai_policy(spec, options);
        }},
       {kEsocialnav, [](const auto& spec, const auto&, const auto& options) {
@@ -67,6 +68,9 @@ std::vector<std::pair<std::string, Factory>>& added() {
 }  // namespace
 
 bool is_model_policy(const std::string& name) { return name == kEsocialnav; }
+bool is_camera_policy(const std::string& name) {
+  return name == kEsocialnav || name == kOpenaiCompatible;
+}
 bool model_policies_linked() { return model_maker != nullptr; }
 void set_model_policy_maker(ModelPolicyMaker maker) { model_maker = maker; }
 

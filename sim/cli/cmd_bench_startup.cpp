@@ -1,11 +1,12 @@
 // socnav bench startup: how long a command takes to start and how much memory it needs, per
-// command class: commands that need no model (run in `socnav` itself) and model commands (handed
-// to socnav-model, which loads libtorch; sim/cli/model_handoff.h). Each case is run --runs times
-// (after one untimed warm-up) by fork + exec of the binary; wall time is measured around
-// fork..wait4 and peak RSS is wait4's ru_maxrss. /bin/true is the floor of that method (a forked
-// child starts with the parent's anonymous pages counted). Prints JSON with medians.
+// command class: commands that need neither the model nor the renderer (run in `socnav` itself)
+// and model commands (handed to socnav-model, which loads libtorch, OSMesa and OpenCV;
+// sim/cli/model_handoff.h). Each case is run --runs times (after one untimed warm-up) by fork +
+// exec; wall time is measured around fork..wait4. Peak RSS comes from GNU time (/usr/bin/time
+// -f %M), because wait4's ru_maxrss of a child forked from here counts this process's own pages
+// (the kernel records the forked copy's high-water mark at exec); GNU time forks from a 2 MB
+// process. /bin/true is the floor of the method. Prints JSON with medians.
 #include <fcntl.h>
-#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -13,12 +14,14 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
 
 #include "sim/cli/bench.h"
 #include "sim/cli/model_handoff.h"
 #include "sim/cli/option_ranges.h"
+#include "sim/episode_output.h"
 
 namespace socnav::cli {
 namespace {
@@ -33,7 +36,7 @@ struct Args {
 };
 
 struct Case {
-  std::string klass;  // "floor", "no-model", "model"
+  std::string klass;  // "floor", "start", "job", "model"
   std::vector<std::string> argv;
 };
 
@@ -43,10 +46,15 @@ struct Sample {
   int status = 0;
 };
 
-// One fork + exec of argv with stdin/stdout/stderr on /dev/null.
-Sample run_once(const std::vector<std::string>& argv) {
+constexpr const char* kGnuTime = "/usr/bin/time";
+
+// One fork + exec of argv with stdin/stdout/stderr on /dev/null, through GNU time, which writes
+// the peak RSS (KiB) to `rss_file`.
+Sample run_once(const std::vector<std::string>& argv, const std::string& rss_file) {
+  std::vector<std::string> full = {kGnuTime, "-q", "-f", "%M", "-o", rss_file};
+  full.insert(full.end(), argv.begin(), argv.end());
   std::vector<char*> c_argv;
-  for (const auto& a : argv) c_argv.push_back(const_cast<char*>(a.c_str()));
+  for (const auto& a : full) c_argv.push_back(const_cast<char*>(a.c_str()));
   c_argv.push_back(nullptr);
   const auto t0 = std::chrono::steady_clock::now();
   const pid_t pid = fork();
@@ -58,14 +66,20 @@ Sample run_once(const std::vector<std::string>& argv) {
     _exit(127);
   }
   int status = 0;
-  rusage usage{};
-  if (wait4(pid, &status, 0, &usage) != pid)
-    throw std::runtime_error("bench startup: wait4 failed");
+  if (waitpid(pid, &status, 0) != pid) throw std::runtime_error("bench startup: waitpid failed");
   Sample s;
   s.wall_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-  s.rss_mb = usage.ru_maxrss / 1024.0;  // ru_maxrss is in KiB on Linux
   s.status = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  std::FILE* f = std::fopen(rss_file.c_str(), "r");
+  long kib = -1;
+  if (f) {
+    if (std::fscanf(f, "%ld", &kib) != 1) kib = -1;
+    std::fclose(f);
+  }
+  if (kib < 0 && s.status == 0)
+    throw std::runtime_error("bench startup: " + std::string(kGnuTime) + " wrote no peak RSS");
+  s.rss_mb = kib / 1024.0;
   return s;
 }
 
@@ -73,6 +87,13 @@ double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   const size_t n = v.size();
   return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+nlohmann::json worst_json(const std::map<std::string, std::pair<double, double>>& worst) {
+  nlohmann::json out = nlohmann::json::object();
+  for (const auto& [klass, value] : worst)
+    out[klass] = {{"wall_ms", value.first}, {"max_rss_mb", value.second}};
+  return out;
 }
 
 std::string joined(const std::vector<std::string>& argv) {
@@ -89,17 +110,39 @@ int run(const Args& a) {
   const fs::path tmp =
       fs::temp_directory_path() / ("socnav-bench-startup-" + std::to_string(getpid()));
   fs::create_directories(tmp);
+  if (access(kGnuTime, X_OK) != 0)
+    throw UsageError(std::string(kGnuTime) + " (GNU time, Debian package `time`) is needed to "
+                     "measure peak memory: scripts/install-deps installs it");
+  const std::string rss_file = (tmp / "rss").string();
 
-  std::vector<Case> cases = {
-      {"floor", {"/bin/true"}},
-      {"no-model", {socnav, "--version"}},
-      {"no-model", {socnav, "action", "parse", "veer left slowly"}},
-  };
+  // "start": the program up to where a command would begin its work (--version, --help), for
+  // every class of no-model command; the target applies to these. "job": small real commands,
+  // start plus their own work (a 1 s episode, a resumed sweep, a report that draws its plots).
+  std::vector<Case> cases = {{"floor", {"/bin/true"}}, {"start", {socnav, "--version"}}};
+  for (std::vector<std::string> command :
+       {std::vector<std::string>{"run"}, {"sweep"}, {"scenarios", "validate"}, {"action", "parse"},
+        {"compare"}, {"report"}, {"regress"}, {"merge"}, {"bench", "crowd"}, {"bench", "plan"}}) {
+    command.insert(command.begin(), socnav);
+    command.push_back("--help");
+    cases.push_back({"start", command});
+  }
+  cases.push_back({"job", {socnav, "action", "parse", "veer left slowly"}});
   if (fs::is_regular_file(a.scenario)) {
-    cases.push_back({"no-model", {socnav, "scenarios", "validate", a.scenario}});
-    cases.push_back({"no-model",
+    const std::string sweep_dir = (tmp / "sweep").string();
+    const std::string suite = (tmp / "suite.yaml").string();
+    sim::write_file_atomic(suite, "format: socnav/suite@1\nname: bench_startup\nscenarios: [" +
+                                      fs::absolute(a.scenario).string() +
+                                      "]\nseeds: 1\npolicies: [goal-straight]\n");
+    cases.push_back({"job", {socnav, "scenarios", "validate", a.scenario}});
+    cases.push_back({"job",
                      {socnav, "run", a.scenario, "--policy", "goal-straight", "--max-time", "1",
                       "--out", (tmp / "run").string()}});
+    // A fresh sweep each time would measure the episode; --resume finds it stored.
+    cases.push_back({"job", {socnav, "sweep", suite, "--max-time", "1", "--out", sweep_dir,
+                             "--resume"}});
+    cases.push_back({"job", {socnav, "report", sweep_dir, "--out", (tmp / "report.html").string()}});
+    cases.push_back({"job", {socnav, "bench", "crowd", "--people", "10", "--steps", "1",
+                             "--repeats", "1"}});
   } else {
     std::fprintf(stderr,
                  "socnav: warning: %s not found (run from the repository root, or "
@@ -108,16 +151,20 @@ int run(const Args& a) {
   }
   if (!a.skip_model) {
     cases.push_back({"model", {socnav, "eval-model", "--help"}});  // hand-off + libtorch
+    if (fs::is_regular_file(a.scenario))  // hand-off + OSMesa: the renderer lives there too
+      cases.push_back({"model", {socnav, "render", a.scenario, "--t", "0", "--out",
+                                 (tmp / "frame.png").string()}});
     if (fs::is_regular_file(model)) cases.push_back({"model", {model, "--version"}});  // directly
   }
 
   nlohmann::json rows = nlohmann::json::array();
-  double version_ms = 0, version_mb = 0, worst_ms = 0, worst_mb = 0;
+  double version_ms = 0, version_mb = 0;
+  std::map<std::string, std::pair<double, double>> worst;  // class -> worst median ms, MB
   for (const auto& c : cases) {
     std::vector<double> wall, rss;
-    int status = run_once(c.argv).status;  // warm-up: page cache, first-touch
+    int status = run_once(c.argv, rss_file).status;  // warm-up: page cache, first-touch
     for (int i = 0; i < a.runs && status == 0; ++i) {
-      Sample s = run_once(c.argv);
+      Sample s = run_once(c.argv, rss_file);
       status = s.status;
       wall.push_back(s.wall_ms);
       rss.push_back(s.rss_mb);
@@ -126,19 +173,15 @@ int run(const Args& a) {
     if (status != 0 || wall.empty()) {
       row["error"] = "exit status " + std::to_string(status);
     } else {
-      row["wall_ms"] = {{"median", median(wall)},
-                        {"max", *std::max_element(wall.begin(), wall.end())}};
-      row["max_rss_mb"] = {{"median", median(rss)},
-                           {"max", *std::max_element(rss.begin(), rss.end())}};
-      if (c.klass == "no-model") {
-        worst_ms = std::max(worst_ms, median(wall));
-        worst_mb = std::max(worst_mb, median(rss));
-        if (c.argv.size() == 2 && c.argv[1] == "--version")
-          version_ms = median(wall), version_mb = median(rss);
-      }
+      const double ms = median(wall), mb = median(rss);
+      row["wall_ms"] = {{"median", ms}, {"max", *std::max_element(wall.begin(), wall.end())}};
+      row["max_rss_mb"] = {{"median", mb}, {"max", *std::max_element(rss.begin(), rss.end())}};
+      auto& [worst_ms, worst_mb] = worst[c.klass];
+      worst_ms = std::max(worst_ms, ms);
+      worst_mb = std::max(worst_mb, mb);
+      if (c.argv.size() == 2 && c.argv[1] == "--version") version_ms = ms, version_mb = mb;
       if (c.klass == "model" && c.argv[0] == socnav) {
-        row["extra_over_version"] = {{"wall_ms", median(wall) - version_ms},
-                                     {"max_rss_mb", median(rss) - version_mb}};
+        row["extra_over_version"] = {{"wall_ms", ms - version_ms}, {"max_rss_mb", mb - version_mb}};
       }
     }
     rows.push_back(row);
@@ -148,8 +191,8 @@ int run(const Args& a) {
   nlohmann::json out = {
       {"runs", a.runs},
       {"cases", rows},
-      {"no_model_worst_median", {{"wall_ms", worst_ms}, {"max_rss_mb", worst_mb}}},
-      {"targets", {{"wall_ms", 50}, {"max_rss_mb", 40}}},
+      {"worst_median", worst_json(worst)},
+      {"targets", {{"start", {{"wall_ms", 50}, {"max_rss_mb", 40}}}}},
   };
   std::printf("%s\n", out.dump(2).c_str());
   for (const auto& row : rows)
@@ -168,7 +211,7 @@ BenchRegistrar reg("startup", [](CLI::App& app) -> std::function<int()> {
   cmd->add_option("--binary", args->binary,
                   "The socnav to measure (default: the one next to "
                   "this program), e.g. an older build to compare");
-  cmd->add_flag("--skip-model", args->skip_model, "Only the commands that need no model");
+  cmd->add_flag("--skip-model", args->skip_model, "Only the commands socnav runs itself (no hand-off)");
   return [args] { return run(*args); };
 });
 

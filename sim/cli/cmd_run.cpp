@@ -37,6 +37,7 @@ int run(const RunArgs& a) {
   eval::metric_profile(a.metrics_profile);  // unknown names fail before the episode runs
   scenarios::Scenario scenario = scenarios::load_scenario(a.scenario);
   hand_off_if_model_policy({a.policy.empty() ? scenario.policy.name : a.policy});
+  if (a.video || a.frames) hand_off_to_model();  // they draw frames
   sim::prepare_output_folder(a.out);  // a file or an unwritable place fails before the episode
   sim::RunOptions options;
   options.policy = a.policy;
@@ -46,12 +47,18 @@ int run(const RunArgs& a) {
   options.endpoint = a.endpoint;
   options.api_model = a.api_model;
   options.planner = a.planner;
-  options.render_frame = default_frame_renderer(a.seed);
-  EpisodeRecorder recorder({a.video ? a.out + "/episode.mp4" : "", a.frames ? a.out + "/frames" : "",
-                            a.video_rate == "physics", a.seed});
-  recorder.attach(options, scenario);
+  // Only socnav-model links a renderer; socnav has handed off every run that would draw.
+  std::unique_ptr<EpisodeRecorder> recorder;
+  if (const RendererLink* renderer = linked_renderer()) {
+    options.render_frame = renderer->frame_renderer(a.seed);
+    if (a.video || a.frames)
+      recorder = renderer->recorder({a.video ? a.out + "/episode.mp4" : "",
+                                     a.frames ? a.out + "/frames" : "", a.video_rate == "physics",
+                                     a.seed});
+  }
+  if (recorder) recorder->attach(options, scenario);
   sim::EpisodeResult result = sim::run_episode(scenario, options);
-  recorder.finish(result, scenario);
+  if (recorder) recorder->finish(result, scenario);
   eval::MetricValues metrics =
       eval::compute_metrics(result.log, sim::episode_info(scenario), a.metrics_profile);
 

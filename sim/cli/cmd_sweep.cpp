@@ -77,7 +77,8 @@ int run(const SweepArgs& a) {
   o.model_dir = a.model_dir;
   o.endpoint = a.endpoint;
   o.api_model = a.api_model;
-  o.make_renderer = [](std::uint64_t seed) { return default_frame_renderer(seed); };
+  if (const RendererLink* renderer = linked_renderer())  // socnav-model only (model_handoff.h)
+    o.make_renderer = renderer->frame_renderer;
   std::unique_ptr<Progress> progress;
   o.on_start = [&](long total) {
     if (total > 0) progress = std::make_unique<Progress>("sweep " + suite.name, total);

@@ -24,17 +24,32 @@ sim::FrameRenderer default_frame_renderer(std::uint64_t noise_seed) {
   };
 }
 
-struct EpisodeRecorder::Video {
-  explicit Video(const std::string& path, double fps) : writer(path, fps) {}
-  render::VideoWriter writer;
+namespace {
+
+class VideoAndFramesRecorder final : public EpisodeRecorder {
+ public:
+  explicit VideoAndFramesRecorder(Options options) : options_(std::move(options)) {}
+  void attach(sim::RunOptions& run_options, const scenarios::Scenario& scenario) override;
+  void finish(const sim::EpisodeResult& result, const scenarios::Scenario& scenario) override;
+  long video_frames() const override { return video_ ? video_->frames() : 0; }
+
+ private:
+  struct DecisionOverlay {
+    double t = 0;
+    std::string text;
+    std::vector<sim::Pose2> plan;
+  };
+  bool active() const { return !options_.video_path.empty() || !options_.frames_dir.empty(); }
+  void add_video_frame(const sim::Image& ego, const sim::Snapshot& snapshot,
+                       const scenarios::Scenario& scenario, const DecisionOverlay& overlay);
+
+  Options options_;
+  std::vector<DecisionOverlay> decisions_;
+  long decision_index_ = 0;
+  std::unique_ptr<render::VideoWriter> video_;
 };
 
-EpisodeRecorder::EpisodeRecorder(Options options) : options_(std::move(options)) {}
-EpisodeRecorder::~EpisodeRecorder() = default;
-
-long EpisodeRecorder::video_frames() const { return video_ ? video_->writer.frames() : 0; }
-
-void EpisodeRecorder::attach(sim::RunOptions& run_options, const scenarios::Scenario& scenario) {
+void VideoAndFramesRecorder::attach(sim::RunOptions& run_options, const scenarios::Scenario& scenario) {
   if (!active()) return;
   namespace fs = std::filesystem;
   if (!options_.frames_dir.empty()) fs::create_directories(options_.frames_dir);
@@ -42,7 +57,7 @@ void EpisodeRecorder::attach(sim::RunOptions& run_options, const scenarios::Scen
     fs::path parent = fs::path(options_.video_path).parent_path();
     if (!parent.empty()) fs::create_directories(parent);
     const double fps = options_.physics_rate ? 1.0 / scenario.physics_dt : 1.0 / scenario.decision_period;
-    video_ = std::make_unique<Video>(options_.video_path, fps);
+    video_ = std::make_unique<render::VideoWriter>(options_.video_path, fps);
   }
   const std::uint64_t seed = options_.noise_seed;
   run_options.on_decision = [this, &scenario, seed](const sim::Snapshot& snapshot,
@@ -66,16 +81,17 @@ void EpisodeRecorder::attach(sim::RunOptions& run_options, const scenarios::Scen
   };
 }
 
-void EpisodeRecorder::add_video_frame(const sim::Image& ego, const sim::Snapshot& snapshot,
-                                      const scenarios::Scenario& scenario,
-                                      const DecisionOverlay& overlay) {
+void VideoAndFramesRecorder::add_video_frame(const sim::Image& ego, const sim::Snapshot& snapshot,
+                                              const scenarios::Scenario& scenario,
+                                              const DecisionOverlay& overlay) {
   render::TopDownOptions td;
   td.size = ego.height;
   sim::Image top = render::render_topdown(snapshot, scenario, {overlay.plan, overlay.text}, td);
-  video_->writer.add(render::side_by_side(ego, top));
+  video_->add(render::side_by_side(ego, top));
 }
 
-void EpisodeRecorder::finish(const sim::EpisodeResult& result, const scenarios::Scenario& scenario) {
+void VideoAndFramesRecorder::finish(const sim::EpisodeResult& result,
+                                    const scenarios::Scenario& scenario) {
   if (video_ && options_.physics_rate) {
     // Replay the log: every physics step, with the latest decision made at or before it.
     size_t next = 0;
@@ -91,7 +107,16 @@ void EpisodeRecorder::finish(const sim::EpisodeResult& result, const scenarios::
       add_video_frame(ego, snapshot, scenario, next > 0 ? decisions_[next - 1] : none);
     }
   }
-  if (video_) video_->writer.close();
+  if (video_) video_->close();
 }
+
+const RendererLink kRendererLink = {
+    &default_frame_renderer,
+    [](EpisodeRecorder::Options options) -> std::unique_ptr<EpisodeRecorder> {
+      return std::make_unique<VideoAndFramesRecorder>(std::move(options));
+    }};
+[[maybe_unused]] const bool kLinked = (set_linked_renderer(&kRendererLink), true);
+
+}  // namespace
 
 }  // namespace socnav::cli

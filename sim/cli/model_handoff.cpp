@@ -21,14 +21,16 @@ std::vector<char*>& saved_argv() {
 }  // namespace
 
 const std::vector<std::string>& model_commands() {
-  static const std::vector<std::string> kModelCommands = {"ask", "eval-model", "serve", "train"};
+  static const std::vector<std::string> kModelCommands = {"ask",   "dataset", "eval-model",
+                                                          "render", "serve",  "train"};
   return kModelCommands;
 }
 
 bool is_model_command(int argc, char** argv) {
   if (argc < 2) return false;
   const std::string command = argv[1];
-  if (command == "bench") return argc >= 3 && std::string(argv[2]) == "model";
+  if (command == "bench")
+    return argc >= 3 && (std::string(argv[2]) == "model" || std::string(argv[2]) == "render");
   for (const auto& name : model_commands())
     if (name == command) return true;
   return false;
@@ -53,13 +55,13 @@ void hand_off_to_model() {
   std::fflush(nullptr);  // nothing buffered may be lost or printed twice
   execv(path.c_str(), argv.data());
   // Only returns on failure.
-  throw std::runtime_error("this command needs the model, which runs in " + path + ": " +
+  throw std::runtime_error("this command needs the model or the renderer, which run in " + path + ": " +
                            std::strerror(errno) + " (build or install the socnav-model target)");
 }
 
 void hand_off_if_model_policy(const std::vector<std::string>& policies) {
   for (const auto& p : policies)
-    if (agents::is_model_policy(p)) return hand_off_to_model();
+    if (agents::is_model_policy(p) || agents::is_camera_policy(p)) return hand_off_to_model();
 }
 
 }  // namespace socnav::cli

@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <fstream>
+#include <iterator>
 #include <chrono>
 #include <nlohmann/json.hpp>
 #include <thread>
@@ -11,6 +13,7 @@
 #include "model/http_client.h"
 #include "model/http_codec.h"
 #include "model/http_server.h"
+#include "sim/core/input_error.h"
 
 namespace socnav::model {
 namespace {
@@ -75,13 +78,46 @@ TEST(HttpCodec, PngRoundTripIsLossless) {
   sim::Image back = decode_image(png);
   EXPECT_EQ(back.width, 17);
   EXPECT_EQ(back.height, 9);
-  EXPECT_EQ(back.rgb, im.rgb);  // channel order preserved (OpenCV is BGR inside)
+  EXPECT_EQ(back.rgb, im.rgb);  // channel order preserved
   EXPECT_EQ(decode_image(data_url_bytes(png_data_url(im))).rgb, im.rgb);
   EXPECT_THROW(decode_image("not an image"), std::invalid_argument);
   EXPECT_THROW(decode_image(png, "frame", 10), std::invalid_argument);  // too many pixels
   EXPECT_THROW(data_url_bytes("http://example.com/x.png"), std::invalid_argument);
   EXPECT_THROW(data_url_bytes("data:image/png,raw"), std::invalid_argument);
   EXPECT_THROW(encode_png(sim::Image{}), std::invalid_argument);
+}
+
+// JPEG frames (files PIL wrote, tests/data/frame_17x9*.jpg: red left half, blue right half) decode
+// through libjpeg to RGB in the order stored; grey comes out as RGB; CMYK and truncated data are
+// one std::invalid_argument, never a crash or a message on stderr.
+TEST(HttpCodec, JpegDecodesToRgb) {
+  const std::string dir = std::string(SOCNAV_SOURCE_DIR) + "/tests/data/";
+  const sim::Image colour = read_image_file(dir + "frame_17x9.jpg");
+  ASSERT_EQ(colour.width, 17);
+  ASSERT_EQ(colour.height, 9);
+  const std::uint8_t* left = colour.pixel(2, 4);
+  const std::uint8_t* right = colour.pixel(14, 4);
+  EXPECT_GT(left[0], 150);
+  EXPECT_LT(left[2], 90);
+  EXPECT_GT(right[2], 150);
+  EXPECT_LT(right[0], 90);
+  const sim::Image grey = read_image_file(dir + "frame_17x9_grey.jpg");
+  ASSERT_EQ(grey.rgb.size(), 17u * 9u * 3u);
+  EXPECT_EQ(grey.pixel(3, 3)[0], grey.pixel(3, 3)[2]);
+  EXPECT_THROW(read_image_file(dir + "frame_17x9_cmyk.jpg"), InputError);
+  std::string bytes;
+  {
+    std::ifstream in(dir + "frame_17x9.jpg", std::ios::binary);
+    bytes.assign(std::istreambuf_iterator<char>(in), {});
+  }
+  for (size_t cut : {bytes.size() / 2, bytes.size() - 40}) {
+    try {
+      const sim::Image partial = decode_image(bytes.substr(0, cut), "frame");
+      EXPECT_EQ(partial.width, 17);  // libjpeg may fill a truncated scan; the size still holds
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("frame"), std::string::npos) << e.what();
+    }
+  }
 }
 
 TEST(HttpServerJson, RejectsBadRequestsWithOpenAiErrors) {

@@ -1,6 +1,7 @@
-// The two executables (docs/startup.md): `socnav` carries no libtorch and only the OpenCV
-// modules it uses, and hands what needs the model to socnav-model with the same argv, so a
-// sweep of a suite that lists esocialnav gives the same results through either.
+// The two executables (docs/startup.md): `socnav` carries neither libtorch nor the renderer
+// (OSMesa, OpenCV), and hands what needs them to socnav-model with the same argv, so a sweep of
+// a suite that lists esocialnav gives the same results through either, and a render through
+// socnav writes the frame socnav-model writes.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -10,9 +11,13 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
+#include <memory>
 #include <sstream>
 #include <vector>
 
+#include "agents/policies/policy.h"
+#include "scenarios/scenario.h"
 #include "sim/results_db.h"
 
 namespace socnav {
@@ -35,15 +40,52 @@ int shell(const std::string& command, std::string* output) {
   return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
 }
 
-TEST(ModelHandoff, SocnavLinksNoTorchAndOnlyTheOpenCvModulesItUses) {
+TEST(ModelHandoff, SocnavLinksNeitherTorchNorTheRenderer) {
   std::string libs;
   ASSERT_EQ(shell("ldd " + kBin + "/socnav", &libs), 0) << libs;
-  // (libgdal still comes with Debian's opencv_imgcodecs: docs/startup.md.)
-  for (const char* unwanted : {"libtorch", "libc10", "opencv_dnn", "opencv_highgui", "libQt5"})
+  for (const char* unwanted : {"libtorch", "libc10", "libopencv", "libOSMesa", "libLLVM", "libgdal"})
     EXPECT_EQ(libs.find(unwanted), std::string::npos) << unwanted << " in\n" << libs;
   std::string model_libs;
   ASSERT_EQ(shell("ldd " + kBin + "/socnav-model", &model_libs), 0) << model_libs;
-  EXPECT_NE(model_libs.find("libtorch"), std::string::npos);
+  for (const char* wanted : {"libtorch", "libOSMesa", "libopencv_videoio"})
+    EXPECT_NE(model_libs.find(wanted), std::string::npos) << wanted;
+}
+
+// The hand-off decides by name (agents::is_camera_policy) before any policy exists; the
+// policies themselves say needs_image(). The two must agree for every built-in policy.
+TEST(ModelHandoff, CameraPoliciesByNameAreThoseThatNeedImages) {
+  const scenarios::Scenario scenario =
+      scenarios::load_scenario(std::string(SOCNAV_SOURCE_DIR) + "/scenarios/canonical/frontal_approach.yaml");
+  agents::PolicyOptions options;
+  options.endpoint = "http://127.0.0.1:9/v1/chat/completions";  // never contacted here
+  for (const auto& name : agents::policy_names()) {
+    std::unique_ptr<agents::Policy> policy;
+    ASSERT_NO_THROW(policy = agents::make_policy(name, scenarios::PolicySpec{}, scenario, options))
+        << name;
+    EXPECT_EQ(policy->needs_image(), agents::is_camera_policy(name)) << name;
+  }
+}
+
+TEST(ModelHandoff, CommandsThatDrawRunInSocnavModel) {
+  const fs::path dir = fs::temp_directory_path() / ("socnav_handoff_draw_" + std::to_string(getpid()));
+  fs::create_directories(dir);
+  const std::string scenario = std::string(SOCNAV_SOURCE_DIR) + "/scenarios/canonical/frontal_approach.yaml";
+  std::string out;
+  std::vector<std::string> frames;
+  for (const char* bin : {"socnav", "socnav-model"}) {
+    const std::string png = (dir / (std::string(bin) + ".png")).string();
+    ASSERT_EQ(shell(kBin + "/" + bin + " render " + scenario + " --t 0.5 --out " + png, &out), 0)
+        << out;
+    std::ifstream in(png, std::ios::binary);
+    frames.push_back(std::string(std::istreambuf_iterator<char>(in), {}));
+    EXPECT_GT(frames.back().size(), 1000u) << bin;
+  }
+  EXPECT_EQ(frames[0], frames[1]);
+  // A run that records frames, with a policy that needs none, is handed off too.
+  ASSERT_EQ(shell(kBin + "/socnav run " + scenario + " --policy goal-straight --max-time 0.5 --frames"
+                  " --out " + (dir / "run").string(), &out), 0) << out;
+  EXPECT_FALSE(fs::is_empty(dir / "run" / "frames"));
+  fs::remove_all(dir);
 }
 
 TEST(ModelHandoff, ModelCommandsAndModelPoliciesRunInSocnavModel) {
