@@ -27,6 +27,7 @@ find_package(Torch REQUIRED)
 include(cmake/socnav_helpers.cmake)
 
 # Libraries, bottom-up (DESIGN.md §3). Each folder owns one target (sim owns two).
+add_subdirectory(common)
 add_subdirectory(sim/core)
 add_subdirectory(scenarios)
 add_subdirectory(render)

@@ -4,8 +4,8 @@
 #include <cstdio>
 
 #include "scenarios/value.h"
-#include "sim/core/input_error.h"
-#include "sim/core/outside_file.h"
+#include "common/input_error.h"
+#include "common/outside_file.h"
 
 namespace socnav::eval {
 namespace {
@@ -186,7 +186,7 @@ Baseline baseline_from_json_text(const std::string& text, const std::string& fil
 }
 
 Baseline read_baseline(const std::string& path) {
-  return baseline_from_json_text(sim::read_outside_file(path), path);
+  return baseline_from_json_text(read_outside_file(path), path);
 }
 
 const Tolerance& Tolerances::for_metric(const std::string& name) const {

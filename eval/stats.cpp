@@ -4,7 +4,7 @@
 #include <cmath>
 #include <limits>
 
-#include "sim/core/rng.h"
+#include "common/rng.h"
 
 namespace socnav::eval {
 namespace {
@@ -26,7 +26,7 @@ double quantile(const std::vector<double>& sorted, double q) {
 std::uint64_t stats_seed(const std::string& label) {
   std::uint64_t h = 1469598103934665603ULL;
   for (unsigned char c : label) h = (h ^ c) * 1099511628211ULL;
-  return sim::mix64(h);
+  return mix64(h);
 }
 
 Interval bootstrap_mean_ci(const std::vector<double>& xs, std::uint64_t seed, int resamples) {
@@ -39,7 +39,7 @@ Interval bootstrap_mean_ci(const std::vector<double>& xs, std::uint64_t seed, in
   for (double x : v) sum += x;
   out.mean = sum / static_cast<double>(v.size());
   if (v.size() < 2) return out;
-  sim::Rng rng(seed);
+  Rng rng(seed);
   std::vector<double> means(static_cast<size_t>(resamples));
   for (auto& m : means) {
     double s = 0;

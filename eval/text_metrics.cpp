@@ -9,8 +9,8 @@
 #include <set>
 #include <unordered_set>
 
-#include "sim/core/input_error.h"
-#include "sim/core/outside_file.h"
+#include "common/input_error.h"
+#include "common/outside_file.h"
 
 namespace socnav::eval {
 namespace {
@@ -216,7 +216,7 @@ double cosine(const std::vector<float>& a, const std::vector<float>& b) {
 }
 
 WordVectors WordVectors::load(const std::string& path, long max_words) {
-  return from_text(sim::read_outside_file(path), path, max_words);
+  return from_text(read_outside_file(path), path, max_words);
 }
 
 WordVectors WordVectors::from_text(const std::string& text, const std::string& name,

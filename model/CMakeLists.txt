@@ -21,7 +21,7 @@ foreach(name ${model_io_names})
 endforeach()
 add_library(model_io STATIC ${model_io_sources})
 target_include_directories(model_io PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(model_io PUBLIC sim_core nlohmann_json::nlohmann_json PRIVATE Threads::Threads)
+target_link_libraries(model_io PUBLIC socnav_common nlohmann_json::nlohmann_json PRIVATE Threads::Threads)
 # PNG frames of exported datasets and YAML training configs (model/train/, issue 9).
 find_package(PNG REQUIRED)
 target_link_libraries(model_io PRIVATE PNG::PNG yaml-cpp)
@@ -49,7 +49,7 @@ list(FILTER model_sources EXCLUDE REGEX "/tokenizer_spm_shim/")
 list(REMOVE_ITEM model_sources ${model_io_sources})
 add_library(model STATIC ${model_sources})
 target_include_directories(model PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(model PUBLIC model_io sim_core nlohmann_json::nlohmann_json torch
+target_link_libraries(model PUBLIC model_io socnav_common nlohmann_json::nlohmann_json torch
                       PRIVATE Threads::Threads PNG::PNG yaml-cpp ${CMAKE_DL_LIBS})
 # Where the embedded default weights live (model/weights/esocialnav-tiny/): resolved from the
 # source tree; SOCNAV_MODEL_DIR in the environment overrides it at run time.

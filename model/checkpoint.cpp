@@ -8,7 +8,7 @@
 #include <set>
 
 #include "model/text_file.h"
-#include "sim/core/input_error.h"
+#include "common/input_error.h"
 
 namespace socnav::model {
 namespace {

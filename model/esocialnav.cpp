@@ -15,7 +15,7 @@
 #include "model/runtime.h"
 #include "model/tokenizer.h"
 #include "model/vlm.h"
-#include "sim/core/input_error.h"
+#include "common/input_error.h"
 
 #ifndef SOCNAV_SOURCE_DIR
 #define SOCNAV_SOURCE_DIR ""
@@ -119,13 +119,13 @@ std::unique_ptr<EsocialnavModel> EsocialnavModel::load(const std::string& dir,
   return m;
 }
 
-std::string EsocialnavModel::ask(const sim::Image& image, const std::vector<std::string>& questions,
+std::string EsocialnavModel::ask(const Image& image, const std::vector<std::string>& questions,
                                  const GenerationOptions& options, AskTimings* timings) {
   auto answers = ask_dialog(image, questions, options, timings);
   return answers.empty() ? std::string() : answers.back();
 }
 
-std::vector<std::string> EsocialnavModel::ask_dialog(const sim::Image& image,
+std::vector<std::string> EsocialnavModel::ask_dialog(const Image& image,
                                                      const std::vector<std::string>& questions,
                                                      const GenerationOptions& options,
                                                      AskTimings* timings) {

@@ -14,7 +14,7 @@
 #include <vector>
 
 #include "model/generate.h"
-#include "sim/core/image.h"
+#include "common/image.h"
 
 namespace socnav::model {
 
@@ -51,10 +51,10 @@ class EsocialnavModel {
 
   // Asks the questions in order about one image, each turn seeing the earlier answers; returns
   // the last answer. The deadline in `options` bounds the whole call.
-  std::string ask(const sim::Image& image, const std::vector<std::string>& questions,
+  std::string ask(const Image& image, const std::vector<std::string>& questions,
                   const GenerationOptions& options = {}, AskTimings* timings = nullptr);
   // Every answer of the dialog.
-  std::vector<std::string> ask_dialog(const sim::Image& image,
+  std::vector<std::string> ask_dialog(const Image& image,
                                       const std::vector<std::string>& questions,
                                       const GenerationOptions& options = {},
                                       AskTimings* timings = nullptr);

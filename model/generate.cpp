@@ -11,7 +11,7 @@
 
 #include "model/kv_cache.h"
 #include "model/language_model.h"
-#include "sim/core/rng.h"
+#include "common/rng.h"
 
 namespace socnav::model {
 namespace {
@@ -101,9 +101,9 @@ std::vector<GenerationResult> generate(const LanguageModel& lm, const at::Tensor
   if (stops.empty() && eos_id >= 0) stops.insert(eos_id);
   std::vector<GenerationResult> results(b);
   std::vector<bool> done(b, false);
-  std::vector<sim::Rng> rngs;
+  std::vector<Rng> rngs;
   for (int64_t i = 0; i < b; ++i)
-    rngs.emplace_back(sim::derive_seed(options.seed, "generate/row" + std::to_string(i)));
+    rngs.emplace_back(derive_seed(options.seed, "generate/row" + std::to_string(i)));
   if (options.max_new_tokens <= 0) std::fill(done.begin(), done.end(), true);
 
   double prefill_ms = 0;

@@ -59,7 +59,7 @@ ChatClient::ChatClient(ChatClientOptions options) : options_(std::move(options))
   if (base_url_.size() <= host_start) throw std::invalid_argument("endpoint '" + e + "' has no host");
 }
 
-std::string chat_request_json(const ChatClientOptions& options, const sim::Image& image,
+std::string chat_request_json(const ChatClientOptions& options, const Image& image,
                               const std::string& question) {
   Json content = Json::array({{{"type", "text"}, {"text", question}}});
   if (!image.empty())
@@ -72,7 +72,7 @@ std::string chat_request_json(const ChatClientOptions& options, const sim::Image
   return j.dump();
 }
 
-ChatReply ChatClient::ask(const sim::Image& image, const std::string& question) const {
+ChatReply ChatClient::ask(const Image& image, const std::string& question) const {
   const auto t0 = std::chrono::steady_clock::now();
   auto elapsed_ms = [&] {
     return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();

@@ -6,7 +6,7 @@
 // malformed replies fail at once. Torch-free.
 #include <string>
 
-#include "sim/core/image.h"
+#include "common/image.h"
 
 namespace socnav::model {
 
@@ -39,7 +39,7 @@ class ChatClient {
  public:
   explicit ChatClient(ChatClientOptions options);  // validates; throws std::invalid_argument
   // image may be empty (a text-only question).
-  ChatReply ask(const sim::Image& image, const std::string& question) const;
+  ChatReply ask(const Image& image, const std::string& question) const;
   const ChatClientOptions& options() const { return options_; }
   // Split endpoint (for messages): scheme://host:port and the request path.
   const std::string& base_url() const { return base_url_; }
@@ -61,7 +61,7 @@ HttpResult http_post(const std::string& url, const std::string& body,
                      const std::string& content_type = "application/json", double timeout_s = 10);
 
 // The request body ask() sends (exposed for tests and logs).
-std::string chat_request_json(const ChatClientOptions& options, const sim::Image& image,
+std::string chat_request_json(const ChatClientOptions& options, const Image& image,
                               const std::string& question);
 
 }  // namespace socnav::model

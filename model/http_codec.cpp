@@ -10,8 +10,8 @@
 #include <vector>
 
 #include "model/train/png_image.h"
-#include "sim/core/outside_file.h"
-#include "sim/core/input_error.h"
+#include "common/outside_file.h"
+#include "common/input_error.h"
 
 namespace socnav::model {
 namespace {
@@ -41,7 +41,7 @@ struct JpegError {
 // JPEG bytes to 8-bit RGB through libjpeg(-turbo), into *out; false when they do not decode
 // (CMYK included). The EXIF orientation tag is not applied: a frame is used as stored. Only
 // trivially destructible locals live here, so a longjmp from libjpeg skips no destructor.
-bool decode_jpeg(const std::string& bytes, sim::Image* out) {
+bool decode_jpeg(const std::string& bytes, Image* out) {
   jpeg_decompress_struct info{};
   JpegError error{};
   info.err = jpeg_std_error(&error.manager);
@@ -122,7 +122,7 @@ std::string base64_decode(const std::string& text) {
   return out;
 }
 
-std::string encode_png(const sim::Image& image) {
+std::string encode_png(const Image& image) {
   if (image.width <= 0 || image.height <= 0 ||
       image.rgb.size() != static_cast<size_t>(image.width) * image.height * 3)
     throw std::invalid_argument("encode_png: empty or inconsistent image");
@@ -180,7 +180,7 @@ ImageHeader read_image_header(const std::string& bytes, const std::string& what)
   throw std::invalid_argument(what + ": not a readable image (PNG or JPEG expected)");
 }
 
-sim::Image decode_image(const std::string& bytes, const std::string& what, long max_pixels) {
+Image decode_image(const std::string& bytes, const std::string& what, long max_pixels) {
   if (bytes.empty()) throw std::invalid_argument(what + ": no image data");
   const ImageHeader header = read_image_header(bytes, what);
   if (static_cast<long long>(header.width) * header.height > max_pixels)
@@ -189,7 +189,7 @@ sim::Image decode_image(const std::string& bytes, const std::string& what, long 
                                 std::to_string(max_pixels) + " pixels)");
   if (header.format == "png") {
     // libpng through model/train/png_image: errors come back as exceptions, nothing is printed.
-    sim::Image out;
+    Image out;
     try {
       out = train::decode_png(std::vector<unsigned char>(bytes.begin(), bytes.end()), what);
     } catch (const InputError& e) {
@@ -199,7 +199,7 @@ sim::Image decode_image(const std::string& bytes, const std::string& what, long 
       throw std::invalid_argument(what + ": decoded size differs from the png header");
     return out;
   }
-  sim::Image out;
+  Image out;
   if (!decode_jpeg(bytes, &out))
     throw std::invalid_argument(what + ": not a readable image (a corrupt or CMYK jpeg)");
   if (out.width != header.width || out.height != header.height)  // never larger than checked
@@ -207,8 +207,8 @@ sim::Image decode_image(const std::string& bytes, const std::string& what, long 
   return out;
 }
 
-sim::Image read_image_file(const std::string& path, long max_pixels) {
-  std::string bytes = sim::read_outside_file(path, kMaxImageFileBytes);
+Image read_image_file(const std::string& path, long max_pixels) {
+  std::string bytes = read_outside_file(path, kMaxImageFileBytes);
   try {
     return decode_image(bytes, path, max_pixels);
   } catch (const std::invalid_argument& e) {
@@ -217,7 +217,7 @@ sim::Image read_image_file(const std::string& path, long max_pixels) {
   }
 }
 
-std::string png_data_url(const sim::Image& image) {
+std::string png_data_url(const Image& image) {
   return "data:image/png;base64," + base64_encode(encode_png(image));
 }
 

@@ -5,7 +5,7 @@
 #include <cstdint>
 #include <string>
 
-#include "sim/core/image.h"
+#include "common/image.h"
 
 namespace socnav::model {
 
@@ -15,7 +15,7 @@ std::string base64_encode(const std::string& bytes);
 std::string base64_decode(const std::string& text);
 
 // Lossless PNG of an RGB frame. Throws std::invalid_argument for an empty or inconsistent image.
-std::string encode_png(const sim::Image& image);
+std::string encode_png(const Image& image);
 inline constexpr long kMaxImagePixels = 4096L * 4096L;
 inline constexpr size_t kMaxImageFileBytes = 64u << 20;
 // Text of all questions of one request together (`socnav serve`, `socnav ask`).
@@ -35,15 +35,15 @@ ImageHeader read_image_header(const std::string& bytes, const std::string& what 
 // PNG or JPEG to RGB: the header is read and width x height checked against max_pixels first,
 // then libpng or libjpeg decodes (a JPEG's EXIF orientation is not applied). Throws std::invalid_argument naming `what` when the bytes are not such an
 // image, are too large or do not decode. The one image path of `socnav serve` and `socnav ask`.
-sim::Image decode_image(const std::string& bytes, const std::string& what = "image",
+Image decode_image(const std::string& bytes, const std::string& what = "image",
                         long max_pixels = kMaxImagePixels);
 // Reads (a regular file of at most kMaxImageFileBytes) and decodes an image file; InputError
 // naming the file on failure.
-sim::Image read_image_file(const std::string& path, long max_pixels = kMaxImagePixels);
+Image read_image_file(const std::string& path, long max_pixels = kMaxImagePixels);
 
 // "data:image/png;base64,...." <-> bytes. parse throws std::invalid_argument for anything but a
 // base64 data URL.
-std::string png_data_url(const sim::Image& image);
+std::string png_data_url(const Image& image);
 std::string data_url_bytes(const std::string& url);
 
 }  // namespace socnav::model

@@ -3,7 +3,7 @@
 
 #include <algorithm>
 
-#include "sim/core/utf8.h"
+#include "common/utf8.h"
 
 namespace socnav::model {
 namespace {
@@ -55,7 +55,7 @@ std::vector<std::string> list_elements(const std::string& value) {
 
 std::string printable(const std::string& text, size_t max_bytes) {
   // Escaping at most grows the text, so a prefix of 4 x max_bytes is enough to escape.
-  std::string e = sim::escape_for_message(text.size() > 4 * max_bytes ? text.substr(0, 4 * max_bytes) : text);
+  std::string e = escape_for_message(text.size() > 4 * max_bytes ? text.substr(0, 4 * max_bytes) : text);
   if (e.size() <= max_bytes) return e;
   size_t cut = max_bytes;
   while (cut > 0 && (static_cast<unsigned char>(e[cut]) & 0xC0) == 0x80) --cut;  // whole characters

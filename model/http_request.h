@@ -84,7 +84,7 @@ class HttpRequestDecoder {
   std::string error_message_;
 };
 
-// `text` made safe for a one-line message (sim::escape_for_message: valid UTF-8, control
+// `text` made safe for a one-line message (escape_for_message: valid UTF-8, control
 // characters escaped), at most max_bytes (then "...").
 std::string printable(const std::string& text, size_t max_bytes = 120);
 

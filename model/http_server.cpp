@@ -27,8 +27,8 @@
 
 #include "model/http_codec.h"
 #include "model/http_request.h"
-#include "sim/core/input_error.h"
-#include "sim/core/utf8.h"
+#include "common/input_error.h"
+#include "common/utf8.h"
 
 namespace socnav::model {
 namespace {
@@ -82,7 +82,7 @@ void read_user_content(const Json& content, size_t index, std::string& text, std
 }
 
 Json parse_body(const std::string& body, int max_depth) {
-  if (size_t bad = sim::utf8_invalid_offset(body); bad != std::string::npos)
+  if (size_t bad = utf8_invalid_offset(body); bad != std::string::npos)
     throw BadRequest("request body is not valid UTF-8 (byte " + std::to_string(bad) + ")");
   // The depth check runs while parsing, before a deep body is built.
   Json::parser_callback_t depth_check = [max_depth](int depth, Json::parse_event_t, Json&) {
@@ -167,7 +167,7 @@ std::atomic<long> g_completion_id{0};
 ChatAnswer image_rule_answer(const ChatQuery& query) {
   ChatAnswer a;
   const char* stop = "The robot should stop, wait for clear path.";
-  const sim::Image& im = query.image;
+  const Image& im = query.image;
   if (im.empty()) {
     a.text = stop;
   } else {

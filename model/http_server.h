@@ -33,12 +33,12 @@
 #include <vector>
 
 #include "model/http_codec.h"
-#include "sim/core/image.h"
+#include "common/image.h"
 
 namespace socnav::model {
 
 struct ChatQuery {
-  sim::Image image;                    // empty when the request had none
+  Image image;                    // empty when the request had none
   std::vector<std::string> questions;  // user messages, in order (at least one)
   int max_tokens = 128;
   double temperature = 0;

@@ -5,7 +5,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "sim/core/input_error.h"
+#include "common/input_error.h"
 
 namespace socnav::model {
 namespace {
@@ -64,9 +64,9 @@ std::uint8_t clip8(std::int32_t in) {
   return static_cast<std::uint8_t>(std::clamp(v, 0, 255));
 }
 
-sim::Image resample_horizontal(const sim::Image& in, int out_w) {
+Image resample_horizontal(const Image& in, int out_w) {
   const auto taps = precompute_taps(in.width, out_w);
-  sim::Image out;
+  Image out;
   out.width = out_w;
   out.height = in.height;
   out.rgb.resize(static_cast<size_t>(out_w) * in.height * 3);
@@ -88,9 +88,9 @@ sim::Image resample_horizontal(const sim::Image& in, int out_w) {
   return out;
 }
 
-sim::Image resample_vertical(const sim::Image& in, int out_h) {
+Image resample_vertical(const Image& in, int out_h) {
   const auto taps = precompute_taps(in.height, out_h);
-  sim::Image out;
+  Image out;
   out.width = in.width;
   out.height = out_h;
   out.rgb.resize(static_cast<size_t>(in.width) * out_h * 3);
@@ -111,7 +111,7 @@ sim::Image resample_vertical(const sim::Image& in, int out_h) {
   return out;
 }
 
-void check_image(const sim::Image& image) {
+void check_image(const Image& image) {
   if (image.width <= 0 || image.height <= 0 || image.empty())
     throw InputError({}, "image: empty (" + std::to_string(image.width) + "x" +
                              std::to_string(image.height) + ")");
@@ -123,18 +123,18 @@ void check_image(const sim::Image& image) {
 
 }  // namespace
 
-sim::Image resize_bicubic(const sim::Image& image, int width, int height) {
+Image resize_bicubic(const Image& image, int width, int height) {
   if (image.empty() || width <= 0 || height <= 0)
     throw std::invalid_argument("resize_bicubic: empty image or non-positive size");
   // PIL: the horizontal pass first, then the vertical one; each only when the size changes.
   if (width == image.width && height == image.height) return image;
   if (width == image.width) return resample_vertical(image, height);
-  sim::Image out = resample_horizontal(image, width);
+  Image out = resample_horizontal(image, width);
   return height == image.height ? out : resample_vertical(out, height);
 }
 
-sim::Image center_crop(const sim::Image& image, int width, int height) {
-  sim::Image out;
+Image center_crop(const Image& image, int width, int height) {
+  Image out;
   out.width = width;
   out.height = height;
   out.rgb.assign(static_cast<size_t>(width) * height * 3, 0);
@@ -155,10 +155,10 @@ sim::Image center_crop(const sim::Image& image, int width, int height) {
   return out;
 }
 
-sim::Image pad_to_square(const sim::Image& image, std::array<std::uint8_t, 3> fill) {
+Image pad_to_square(const Image& image, std::array<std::uint8_t, 3> fill) {
   if (image.width == image.height) return image;
   const int side = std::max(image.width, image.height);
-  sim::Image out;
+  Image out;
   out.width = out.height = side;
   out.rgb.resize(static_cast<size_t>(side) * side * 3);
   for (size_t i = 0; i < out.rgb.size(); i += 3) std::copy(fill.begin(), fill.end(), &out.rgb[i]);
@@ -169,9 +169,9 @@ sim::Image pad_to_square(const sim::Image& image, std::array<std::uint8_t, 3> fi
   return out;
 }
 
-std::vector<float> preprocess_image(const sim::Image& input, const ImageProcessorConfig& cfg) {
+std::vector<float> preprocess_image(const Image& input, const ImageProcessorConfig& cfg) {
   check_image(input);
-  sim::Image image = input;
+  Image image = input;
   if (cfg.pad_to_square) {
     std::array<std::uint8_t, 3> fill{};
     for (int c = 0; c < 3; ++c)

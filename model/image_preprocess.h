@@ -8,20 +8,20 @@
 #include <vector>
 
 #include "model/config.h"
-#include "sim/core/image.h"
+#include "common/image.h"
 
 namespace socnav::model {
 
 // PIL Image.resize(size, Image.BICUBIC) on an RGB image. Throws std::invalid_argument on an
 // empty input or a non-positive size.
-sim::Image resize_bicubic(const sim::Image& image, int width, int height);
+Image resize_bicubic(const Image& image, int width, int height);
 // HF center_crop: top = (H - h) / 2, left = (W - w) / 2; pads with black when the crop is larger.
-sim::Image center_crop(const sim::Image& image, int width, int height);
+Image center_crop(const Image& image, int width, int height);
 // TinyLLaVA expand2square: paste centred on a square of `fill`.
-sim::Image pad_to_square(const sim::Image& image, std::array<std::uint8_t, 3> fill);
+Image pad_to_square(const Image& image, std::array<std::uint8_t, 3> fill);
 
 // Pixel values (3 x out_height x out_width floats, channel-major RGB) for one image.
 // Throws InputError when the image is empty or its buffer size does not match width x height.
-std::vector<float> preprocess_image(const sim::Image& image, const ImageProcessorConfig& config);
+std::vector<float> preprocess_image(const Image& image, const ImageProcessorConfig& config);
 
 }  // namespace socnav::model

@@ -3,8 +3,8 @@
 #include <cmath>
 #include <limits>
 
-#include "sim/core/input_error.h"
-#include "sim/core/rng.h"
+#include "common/input_error.h"
+#include "common/rng.h"
 
 namespace socnav::model {
 
@@ -122,7 +122,7 @@ ParamHolder::ParamHolder(const std::string& name, at::Tensor value) {
 namespace {
 
 at::Generator generator_for(std::uint64_t seed, const std::string& name) {
-  return at::detail::createCPUGenerator(sim::derive_seed(seed, name));
+  return at::detail::createCPUGenerator(derive_seed(seed, name));
 }
 
 bool ends_with(const std::string& s, const std::string& suffix) {

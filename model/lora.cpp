@@ -9,7 +9,7 @@
 
 #include "model/layers.h"
 #include "model/safetensors.h"
-#include "sim/core/input_error.h"
+#include "common/input_error.h"
 
 namespace socnav::model {
 namespace fs = std::filesystem;

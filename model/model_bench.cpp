@@ -22,7 +22,7 @@
 #include "model/runtime.h"
 #include "model/tokenizer_trainer.h"
 #include "model/vlm.h"
-#include "sim/core/rng.h"
+#include "common/rng.h"
 
 namespace socnav::model {
 namespace {
@@ -48,12 +48,12 @@ nlohmann::json summary(std::vector<double> v) {
   return {{"median", median}, {"min", v.front()}, {"max", v.back()}};
 }
 
-sim::Image synthetic_frame(int side) {
+Image synthetic_frame(int side) {
   // A smooth seeded pattern (not noise): sky, floor and a few blobs, like a rendered frame.
-  sim::Image im;
+  Image im;
   im.width = im.height = side;
   im.rgb.resize(static_cast<size_t>(side) * side * 3);
-  sim::Rng rng(7);
+  Rng rng(7);
   double cx[4], cy[4];
   for (int i = 0; i < 4; ++i) cx[i] = rng.uniform(0, side), cy[i] = rng.uniform(side * 0.4, side);
   for (int y = 0; y < side; ++y)
@@ -79,7 +79,7 @@ nlohmann::json bench_checkpoint(const ModelBenchOptions& o) {
   const auto t_load = Clock::now();
   auto model = EsocialnavModel::load(o.model_dir, load);
   const double load_ms = ms_since(t_load);
-  const sim::Image frame = o.image.empty() ? synthetic_frame(384) : o.image;
+  const Image frame = o.image.empty() ? synthetic_frame(384) : o.image;
   const std::vector<std::string> questions =
       o.dialog ? kFiveQuestions : std::vector<std::string>{o.question};
   GenerationOptions gen;

@@ -11,7 +11,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "sim/core/image.h"
+#include "common/image.h"
 
 namespace socnav::model {
 
@@ -26,7 +26,7 @@ struct ModelBenchOptions {
   int random_new_tokens = 16;     // random configs: tokens decoded per run (no eos)
   std::string question = "What should the robot do?";
   bool dialog = false;  // the five-question dialog instead of one question
-  sim::Image image;     // empty: a seeded synthetic 384x384 frame
+  Image image;     // empty: a seeded synthetic 384x384 frame
 };
 
 // Throws InputError for a bad folder, std::invalid_argument for an unknown config.

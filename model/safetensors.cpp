@@ -15,7 +15,7 @@
 #include <stdexcept>
 
 #include "model/checkpoint.h"
-#include "sim/core/input_error.h"
+#include "common/input_error.h"
 
 namespace socnav::model {
 namespace {

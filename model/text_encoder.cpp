@@ -14,7 +14,7 @@
 #include "model/checkpoint.h"
 #include "model/safetensors.h"
 #include "model/tokenizer.h"
-#include "sim/core/input_error.h"
+#include "common/input_error.h"
 
 namespace socnav::model {
 namespace {

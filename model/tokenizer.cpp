@@ -7,7 +7,7 @@
 #include "model/text_file.h"
 #include "model/tokenizer_bpe.h"
 #include "model/tokenizer_sentencepiece.h"
-#include "sim/core/input_error.h"
+#include "common/input_error.h"
 
 namespace socnav::model {
 namespace {

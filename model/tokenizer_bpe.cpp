@@ -17,7 +17,7 @@
 #include <stdexcept>
 
 #include "model/text_file.h"
-#include "sim/core/input_error.h"
+#include "common/input_error.h"
 
 namespace socnav::model {
 namespace {

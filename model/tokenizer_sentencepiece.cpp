@@ -11,7 +11,7 @@
 #include <stdexcept>
 
 #include "model/tokenizer_spm_shim/spm_shim.h"
-#include "sim/core/input_error.h"
+#include "common/input_error.h"
 
 #ifndef SOCNAV_SPM_SHIM_PATH
 #define SOCNAV_SPM_SHIM_PATH ""

@@ -4,7 +4,7 @@
 
 #include "model/layers.h"
 #include "model/lora.h"
-#include "sim/core/input_error.h"
+#include "common/input_error.h"
 
 namespace socnav::model {
 namespace {

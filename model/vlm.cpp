@@ -16,7 +16,7 @@
 #include "model/projector.h"
 #include "model/safetensors.h"
 #include "model/vision.h"
-#include "sim/core/input_error.h"
+#include "common/input_error.h"
 
 namespace socnav::model {
 namespace fs = std::filesystem;
@@ -173,7 +173,7 @@ std::shared_ptr<Vlm> Vlm::load(const std::string& dir, const VlmLoadOptions& opt
 }
 
 // ---------------------------------------------------------------------------------------------
-at::Tensor Vlm::pixel_values(const sim::Image& image) const {
+at::Tensor Vlm::pixel_values(const Image& image) const {
   std::vector<float> pixels = preprocess_image(image, config_.processor);
   return at::from_blob(pixels.data(),
                        {3, config_.processor.out_height(), config_.processor.out_width()},

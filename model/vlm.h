@@ -26,7 +26,7 @@
 #include "model/config.h"
 #include "model/generate.h"
 #include "model/lora.h"
-#include "sim/core/image.h"
+#include "common/image.h"
 
 namespace socnav::model {
 
@@ -111,7 +111,7 @@ class Vlm : public torch::nn::Module {
   LanguageModel& language_model() const { return *lm_; }
 
   // Pixel values (3, H, W) float for an RGB frame, as the tower's processor makes them.
-  at::Tensor pixel_values(const sim::Image& image) const;
+  at::Tensor pixel_values(const Image& image) const;
   // (B, 3, H, W) -> projected image tokens (B, N, lm hidden).
   at::Tensor encode_images(const at::Tensor& pixel_values) const;
   // Embeddings (T', C) of one prompt: ids with the placeholder replaced by `image_tokens`

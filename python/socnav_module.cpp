@@ -24,7 +24,7 @@
 #include "scenarios/library.h"
 #include "scenarios/suite.h"
 #include "sim/cli/frame_renderer.h"
-#include "sim/core/input_error.h"
+#include "common/input_error.h"
 #include "sim/episode.h"
 #include "sim/episode_output.h"
 #include "sim/results_db.h"
@@ -147,16 +147,16 @@ py::array_t<double> people_array(const sim::Snapshot& s) {
   return a;
 }
 
-py::array_t<std::uint8_t> image_array(const sim::Image& img) {
+py::array_t<std::uint8_t> image_array(const Image& img) {
   py::array_t<std::uint8_t> a({img.height, img.width, 3});
   if (!img.rgb.empty()) std::memcpy(a.mutable_data(), img.rgb.data(), img.rgb.size());
   return a;
 }
 
-sim::Image image_from_array(py::array_t<std::uint8_t, py::array::c_style | py::array::forcecast> a) {
+Image image_from_array(py::array_t<std::uint8_t, py::array::c_style | py::array::forcecast> a) {
   if (a.ndim() != 3 || a.shape(2) != 3)
     throw py::value_error("image must be an HxWx3 uint8 array");
-  sim::Image img;
+  Image img;
   img.height = static_cast<int>(a.shape(0));
   img.width = static_cast<int>(a.shape(1));
   img.rgb.assign(a.data(), a.data() + a.size());
@@ -165,7 +165,7 @@ sim::Image image_from_array(py::array_t<std::uint8_t, py::array::c_style | py::a
 
 // The observation dict of Env, VectorEnv (batched) and Python sweep policies. `perceived`: what
 // the robot's detector reports (robot.perception), given to sweep policies as obs["people"].
-py::dict make_obs(const sim::Snapshot& s, const scenarios::Scenario& sc, const sim::Image* frame,
+py::dict make_obs(const sim::Snapshot& s, const scenarios::Scenario& sc, const Image* frame,
                   const sim::Snapshot* perceived = nullptr) {
   py::dict obs;
   if (frame && !frame->empty()) obs["image"] = image_array(*frame);
@@ -268,7 +268,7 @@ class EnvCore {
   const sim::Episode& episode() const { return *episode_; }
   const scenarios::Scenario& scenario() const { return *scenario_; }
   const std::shared_ptr<const scenarios::Scenario>& scenario_ptr() const { return scenario_; }
-  const sim::Image& frame() const { return *frame_; }
+  const Image& frame() const { return *frame_; }
   std::uint64_t seed() const { return seed_; }
   size_t event_cursor() const { return event_cursor_; }
   const EnvConfig& config() const { return cfg_; }
@@ -313,7 +313,7 @@ class EnvCore {
   long resets_ = 0;
   std::unique_ptr<sim::Episode> episode_;
   ExternalPolicy* policy_ = nullptr;
-  const sim::Image* frame_ = nullptr;
+  const Image* frame_ = nullptr;
   size_t cursor_ = 0, event_cursor_ = 0;
 };
 
@@ -517,7 +517,7 @@ class PyEnv {
     render::TopDownOptions o;
     o.size = size;
     o.extent = extent;
-    sim::Image img;
+    Image img;
     {
       py::gil_scoped_release release;
       img = render::render_topdown(core_->episode().snapshot(), core_->scenario(), overlay, o);
@@ -686,7 +686,7 @@ class PyVectorEnv {
       fill_goal(s, e.scenario(), goal.mutable_data(i, 0));
       t.mutable_at(i) = s.t;
       if (render_) {
-        const sim::Image& f = e.frame();
+        const Image& f = e.frame();
         std::memcpy(image.mutable_data(i, 0, 0, 0), f.rgb.data(), f.rgb.size());
       }
       people.append(people_array(s));
@@ -957,7 +957,7 @@ class PyModel {
   // One question (str) -> its answer; a list of questions -> every answer of the dialog.
   py::object ask(py::array_t<std::uint8_t, py::array::c_style | py::array::forcecast> image,
                  py::object questions, int max_tokens) {
-    sim::Image img = image_from_array(image);
+    Image img = image_from_array(image);
     model::GenerationOptions g;
     if (max_tokens > 0) g.max_new_tokens = max_tokens;
     if (py::isinstance<py::str>(questions)) {

@@ -16,7 +16,7 @@
 #include "render/meshes.h"
 #include "render/person_figure.h"
 #include "render/shaders.h"
-#include "sim/core/rng.h"
+#include "common/rng.h"
 
 namespace socnav::render {
 namespace {
@@ -361,7 +361,7 @@ struct EgoRenderer::Impl {
     float exposure = 1.0f, noise_amp = 0.0f;
     std::uint64_t seed_bits = 0;
     if (spec.noise) {
-      sim::Rng rng(sim::derive_seed(options.noise_seed, "camera"));
+      Rng rng(derive_seed(options.noise_seed, "camera"));
       exposure = static_cast<float>(std::clamp(std::exp(rng.normal(0, kExposureSigma)), 0.7, 1.4));
       noise_amp = kNoiseAmplitude;
       seed_bits = rng.next_u64();
@@ -503,7 +503,7 @@ struct EgoRenderer::Impl {
         if (sky.enabled && src[4 * x + 3] == 0) {
           const auto& c = sky.rows[y];
           if (sky.noise > 0) {  // triangular noise per channel, like the shaders' finish()
-            std::uint64_t r = sim::mix64(sky.seed ^ (static_cast<std::uint64_t>(y) * w + x));
+            std::uint64_t r = mix64(sky.seed ^ (static_cast<std::uint64_t>(y) * w + x));
             for (int k = 0; k < 3; ++k, r >>= 21) {
               const float u = static_cast<float>(r & 0x3ff) / 1023.0f +
                               static_cast<float>((r >> 10) & 0x3ff) / 1023.0f - 1.0f;

@@ -13,7 +13,7 @@
 
 #include "render/scene_geometry.h"
 #include "scenarios/scenario.h"
-#include "sim/core/image.h"
+#include "common/image.h"
 #include "sim/core/types.h"
 
 namespace socnav::render {
@@ -28,7 +28,7 @@ struct EgoOptions {
 };
 
 struct EgoFrame {
-  sim::Image rgb;                  // (H x W x 3), rows top to bottom
+  Image rgb;                  // (H x W x 3), rows top to bottom
   std::vector<float> depth;        // (H x W) m along the optical axis; +inf where nothing (sky)
   std::vector<std::uint16_t> ids;  // (H x W) kBackgroundId, kPersonIdBase + person id, kWallIdBase + i, ...
 

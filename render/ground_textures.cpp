@@ -3,14 +3,14 @@
 #include <algorithm>
 #include <cmath>
 
-#include "sim/core/rng.h"
+#include "common/rng.h"
 
 namespace socnav::render {
 namespace {
 
 // Hash of a lattice point to [0, 1).
 double lattice(int x, int y, int salt) {
-  std::uint64_t h = sim::mix64((static_cast<std::uint64_t>(static_cast<std::uint32_t>(x)) << 32) ^
+  std::uint64_t h = mix64((static_cast<std::uint64_t>(static_cast<std::uint32_t>(x)) << 32) ^
                                static_cast<std::uint32_t>(y) ^
                                (static_cast<std::uint64_t>(salt) << 48));
   return static_cast<double>(h >> 11) * 0x1.0p-53;

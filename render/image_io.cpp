@@ -8,23 +8,23 @@
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 
-#include "sim/core/input_error.h"
-#include "sim/core/outside_file.h"
+#include "common/input_error.h"
+#include "common/outside_file.h"
 
 namespace socnav::render {
 namespace {
 
-cv::Mat to_bgr(const sim::Image& image) {
+cv::Mat to_bgr(const Image& image) {
   cv::Mat rgb(image.height, image.width, CV_8UC3, const_cast<std::uint8_t*>(image.rgb.data()));
   cv::Mat bgr;
   cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
   return bgr;
 }
 
-sim::Image from_bgr(const cv::Mat& bgr) {
+Image from_bgr(const cv::Mat& bgr) {
   cv::Mat rgb;
   cv::cvtColor(bgr, rgb, cv::COLOR_BGR2RGB);
-  sim::Image image;
+  Image image;
   image.width = rgb.cols;
   image.height = rgb.rows;
   image.rgb.assign(rgb.data, rgb.data + rgb.total() * 3);
@@ -43,7 +43,7 @@ void write(const std::string& path, const cv::Mat& mat) {
 
 }  // namespace
 
-void write_png(const std::string& path, const sim::Image& image) {
+void write_png(const std::string& path, const Image& image) {
   if (image.empty()) throw InputError({path}, "no image to write");
   write(path, to_bgr(image));
 }
@@ -71,13 +71,13 @@ void write_ids_png(const std::string& path, const std::vector<std::uint16_t>& id
 
 // The one reader for outside files (regular files only, size-capped), then decode from memory.
 static cv::Mat decode_file(const std::string& path, int flags) {
-  const std::string bytes = sim::read_outside_file(path);
+  const std::string bytes = read_outside_file(path);
   const cv::Mat raw(1, static_cast<int>(bytes.size()), CV_8UC1,
                     const_cast<char*>(bytes.data()));
   return bytes.empty() ? cv::Mat() : cv::imdecode(raw, flags);
 }
 
-sim::Image read_png(const std::string& path) {
+Image read_png(const std::string& path) {
   cv::Mat bgr = decode_file(path, cv::IMREAD_COLOR);
   if (bgr.empty()) throw InputError({path}, "cannot read image");
   return from_bgr(bgr);
@@ -121,7 +121,7 @@ long count_video_frames(const std::string& path) {
   return n;
 }
 
-sim::Image read_video_frame(const std::string& path, long index) {
+Image read_video_frame(const std::string& path, long index) {
   cv::VideoCapture capture = open_video(path);
   cv::Mat frame;
   for (long i = 0; i <= index; ++i)
@@ -129,12 +129,12 @@ sim::Image read_video_frame(const std::string& path, long index) {
   return from_bgr(frame);
 }
 
-sim::Image side_by_side(const sim::Image& left, const sim::Image& right) {
-  sim::Image out;
+Image side_by_side(const Image& left, const Image& right) {
+  Image out;
   out.width = left.width + right.width;
   out.height = std::max(left.height, right.height);
   out.rgb.assign(static_cast<size_t>(out.width) * out.height * 3, 24);
-  auto paste = [&](const sim::Image& img, int x0) {
+  auto paste = [&](const Image& img, int x0) {
     const int y0 = (out.height - img.height) / 2;
     for (int y = 0; y < img.height; ++y)
       std::memcpy(&out.rgb[(static_cast<size_t>(y0 + y) * out.width + x0) * 3],
@@ -160,7 +160,7 @@ VideoWriter::~VideoWriter() {
   }
 }
 
-void VideoWriter::add(const sim::Image& frame) {
+void VideoWriter::add(const Image& frame) {
   if (!impl_->writer.isOpened()) {
     impl_->width = frame.width;
     impl_->height = frame.height;

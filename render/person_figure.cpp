@@ -4,7 +4,7 @@
 #include <array>
 #include <cmath>
 
-#include "sim/core/rng.h"
+#include "common/rng.h"
 
 namespace socnav::render {
 namespace {
@@ -46,7 +46,7 @@ void append_figure(const sim::PersonState& person, const sim::PersonAttributes& 
                    FigureDetail detail, std::vector<FigurePart>& out) {
   const float h = static_cast<float>(attributes.height);
   const float g = static_cast<float>(std::clamp(attributes.radius / 0.25, 0.8, 1.5));  // girth
-  const std::uint64_t look = sim::mix64(static_cast<std::uint64_t>(person.id) * 7919u + 17u);
+  const std::uint64_t look = mix64(static_cast<std::uint64_t>(person.id) * 7919u + 17u);
   const sim::Rgb skin = kSkin[look % kSkin.size()];
   const sim::Rgb hair = kHair[(look >> 8) % kHair.size()];
   const sim::Rgb bag = kBag[(look >> 16) % kBag.size()];

@@ -87,7 +87,7 @@ std::vector<std::string> wrap(const std::string& text, double font_scale, int wi
 
 }  // namespace
 
-sim::Image render_topdown(const sim::Snapshot& snap, const scenarios::Scenario& scenario,
+Image render_topdown(const sim::Snapshot& snap, const scenarios::Scenario& scenario,
                           const TopDownOverlay& overlay, const TopDownOptions& options) {
   const int size = options.size;
   const sim::StaticMap& map = scenario.map;
@@ -177,7 +177,7 @@ sim::Image render_topdown(const sim::Snapshot& snap, const scenarios::Scenario& 
 
   cv::Mat rgb;
   cv::cvtColor(img, rgb, cv::COLOR_BGR2RGB);
-  sim::Image out;
+  Image out;
   out.width = size;
   out.height = size;
   out.rgb.assign(rgb.data, rgb.data + rgb.total() * 3);

@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "scenarios/scenario.h"
-#include "sim/core/image.h"
+#include "common/image.h"
 #include "sim/core/types.h"
 
 namespace socnav::render {
@@ -23,7 +23,7 @@ struct TopDownOptions {
   double intimate_space = 0.45;  // m (Hall / HuNavSim intimate zone)
 };
 
-sim::Image render_topdown(const sim::Snapshot& snapshot, const scenarios::Scenario& scenario,
+Image render_topdown(const sim::Snapshot& snapshot, const scenarios::Scenario& scenario,
                           const TopDownOverlay& overlay = {}, const TopDownOptions& options = {});
 
 }  // namespace socnav::render

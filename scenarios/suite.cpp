@@ -6,7 +6,7 @@
 #include <map>
 
 #include "scenarios/vary.h"
-#include "sim/core/rng.h"
+#include "common/rng.h"
 
 namespace socnav::scenarios {
 namespace {
@@ -221,7 +221,7 @@ std::string config_hash(const EpisodeSpec& episode, const Scenario& scenario) {
   std::uint64_t h = 1469598103934665603ULL;
   for (unsigned char c : text) h = (h ^ c) * 1099511628211ULL;
   char buf[17];
-  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(sim::mix64(h)));
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(mix64(h)));
   return buf;
 }
 

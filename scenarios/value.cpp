@@ -12,8 +12,8 @@
 #include <unordered_map>
 #include <unordered_set>
 
-#include "sim/core/outside_file.h"
-#include "sim/core/utf8.h"
+#include "common/outside_file.h"
+#include "common/utf8.h"
 
 namespace socnav::scenarios {
 namespace {
@@ -25,7 +25,7 @@ SourceLocation location_of(const std::string& file, const YAML::Mark& m) {
 // The text must be UTF-8 (JSON outputs and messages carry it) without the control characters
 // YAML forbids (tab, LF and CR are allowed).
 void check_text(const std::string& text, const std::string& file) {
-  size_t bad = sim::utf8_invalid_offset(text);
+  size_t bad = utf8_invalid_offset(text);
   if (bad != std::string::npos) {
     char buf[64];
     std::snprintf(buf, sizeof buf, "invalid UTF-8 (byte 0x%02X): YAML files must be UTF-8",
@@ -149,7 +149,7 @@ Value convert(const YAML::Node& node, ConvertBudget& budget, const std::string& 
     case YAML::NodeType::Scalar:
       v.kind = Value::Kind::kScalar;
       v.scalar = node.Scalar();
-      if (!sim::is_valid_utf8(v.scalar)) v.fail("invalid UTF-8 in text");  // e.g. from escapes
+      if (!is_valid_utf8(v.scalar)) v.fail("invalid UTF-8 in text");  // e.g. from escapes
       break;
     case YAML::NodeType::Sequence: {
       v.kind = Value::Kind::kList;
@@ -167,7 +167,7 @@ Value convert(const YAML::Node& node, ConvertBudget& budget, const std::string& 
           throw InputError(location_of(file, kv.first.Mark()), "map keys must be plain words");
         }
         std::string key = kv.first.Scalar();
-        if (!sim::is_valid_utf8(key)) {
+        if (!is_valid_utf8(key)) {
           throw InputError(location_of(file, kv.first.Mark()), "invalid UTF-8 in a key");
         }
         if (!seen.insert(key).second) {
@@ -412,14 +412,14 @@ std::string read_named_file(const Value& at, const std::string& path, const std:
     at.fail(prefix + "no such " + noun + " '" + path + "'");
   }
   try {
-    return sim::read_outside_file(path, max_bytes);
+    return read_outside_file(path, max_bytes);
   } catch (const InputError& e) {
     at.fail(prefix + noun + " '" + path + "': " + e.message());
   }
 }
 
 Value parse_yaml_file(const std::string& path) {
-  return parse_yaml(sim::read_outside_file(path, kMaxYamlBytes), path);
+  return parse_yaml(read_outside_file(path, kMaxYamlBytes), path);
 }
 
 std::string to_yaml(const Value& value) {

@@ -8,7 +8,7 @@
 #include <utility>
 #include <vector>
 
-#include "sim/core/input_error.h"
+#include "common/input_error.h"
 #include "sim/core/types.h"
 
 namespace socnav::scenarios {
@@ -78,10 +78,10 @@ class Value {
 // kMaxYamlDepth levels deep and kMaxYamlNodes nodes with aliases expanded (checked on the event
 // stream before any tree is built, so an alias bomb costs nothing).
 Value parse_yaml(const std::string& text, const std::string& file_name);
-// The same for a file read with sim::read_outside_file: regular files of at most kMaxYamlBytes.
+// The same for a file read with read_outside_file: regular files of at most kMaxYamlBytes.
 Value parse_yaml_file(const std::string& path);
 // The bytes of an outside file that the YAML names at `at` (extends:, a replay file:), read with
-// sim::read_outside_file (regular files only, at most max_bytes); any failure is an InputError at
+// read_outside_file (regular files only, at most max_bytes); any failure is an InputError at
 // `at`'s location: "<prefix>no such <noun> 'PATH'" or "<prefix><noun> 'PATH': why".
 std::string read_named_file(const Value& at, const std::string& path, const std::string& prefix,
                             const std::string& noun, std::uintmax_t max_bytes);

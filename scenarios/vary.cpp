@@ -4,7 +4,7 @@
 #include <cmath>
 #include <cstdio>
 
-#include "sim/core/rng.h"
+#include "common/rng.h"
 
 namespace socnav::scenarios {
 namespace {
@@ -80,7 +80,7 @@ std::vector<double> range_of(const Value& v, size_t n) {
 }
 
 // Draws one value of a random axis.
-Value draw(const Value& dist, sim::Rng& rng) {
+Value draw(const Value& dist, Rng& rng) {
   dist.check_keys({"uniform", "integer", "normal", "clip", "choice"});
   int kinds = 0;
   for (const char* d : kDistributions) kinds += dist.has(d) ? 1 : 0;
@@ -322,7 +322,7 @@ std::vector<Variation> expand_vary(const Value& scenario_vary, const Value& suit
   }
   std::vector<std::vector<Value>> drawn(random.size());
   for (size_t r = 0; r < random.size(); ++r) {
-    sim::Rng rng(sim::derive_seed(seed, "vary:" + random[r]->key));
+    Rng rng(derive_seed(seed, "vary:" + random[r]->key));
     for (size_t k = 0; k < grid_points * static_cast<size_t>(samples); ++k)
       drawn[r].push_back(draw(*random[r]->spec, rng));
   }

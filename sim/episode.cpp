@@ -51,9 +51,7 @@ Episode::Episode(const scenarios::Scenario& scenario, const RunOptions& options)
   log_.attributes = crowd_->attributes();
 
   agents::PolicyOptions policy_options;
-  policy_options.model_dir = options.model_dir;
-  policy_options.endpoint = options.endpoint;
-  policy_options.api_model = options.api_model;
+  policy_options.model = options.model;
   policy_options.seed = options.seed;
   policy_ = options.make_policy
                 ? options.make_policy()

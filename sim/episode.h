@@ -18,7 +18,7 @@
 #include "agents/robot/unicycle.h"
 #include "scenarios/scenario.h"
 #include "sim/core/episode_log.h"
-#include "sim/core/image.h"
+#include "common/image.h"
 #include "sim/core/world.h"
 
 namespace socnav::sim {
@@ -37,14 +37,12 @@ struct RunOptions {
   // Hard wall-clock budget per plan (ms); 0: none, so results never depend on machine load
   // (the planner's iteration cap bounds the work). A plan over budget is a safe stop.
   double planner_budget_ms = 0;
-  std::string model_dir;     // model-backed policies; empty: embedded default
+  agents::ModelSettings model;  // --model, --endpoint, --api-model (agents/policies/policy.h)
   FrameRenderer render_frame;   // required when the policy needs images
   DecisionObserver on_decision; // optional
   // Makes the episode's policy instead of the registry (an external driver's own policy, e.g.
   // python/'s Env, which hands over each action between the split step's halves).
   std::function<std::unique_ptr<agents::Policy>()> make_policy;
-  std::string endpoint;      // openai-compatible policy: chat-completions URL; empty: the YAML's
-  std::string api_model;     // openai-compatible policy: request model name; empty: the YAML's
 };
 
 // Wall time per stage, summed over the episode (diagnostic; never part of the results).

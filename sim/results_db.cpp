@@ -11,7 +11,7 @@
 #include <set>
 #include <stdexcept>
 
-#include "sim/core/input_error.h"
+#include "common/input_error.h"
 
 namespace socnav::sim {
 namespace {

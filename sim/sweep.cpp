@@ -16,7 +16,7 @@
 #include <thread>
 
 #include "eval/metrics.h"
-#include "sim/core/input_error.h"
+#include "common/input_error.h"
 #include "sim/core/shortest_path.h"
 #include "sim/episode_output.h"
 #include "sim/results_db.h"
@@ -107,9 +107,7 @@ eval::EpisodeRecord run_job(const Job& job, const SweepOptions& o, double prep_s
     run.seed = spec.seed;
     run.max_time = o.max_time;
     run.planner = o.planner;
-    run.model_dir = o.model_dir;
-    run.endpoint = o.endpoint;
-    run.api_model = o.api_model;
+    run.model = o.model;
     if (o.make_renderer) run.render_frame = o.make_renderer(spec.seed);
     r.setup_ms = prep_share_ms + ms_since(t0);
     EpisodeResult result = run_episode(scenario, run);
@@ -160,9 +158,9 @@ std::map<std::string, std::string> sweep_meta(const scenarios::Suite& suite,
           {"trajectory_dt", std::to_string(o.trajectory_dt)},
           {"max_time", std::to_string(o.max_time)},
           {"planner", o.planner},
-          {"model", o.model_dir},  // empty: the embedded default
-          {"endpoint", o.endpoint},
-          {"api_model", o.api_model}};
+          {"model", o.model.model_dir},  // empty: the embedded default
+          {"endpoint", o.model.endpoint},
+          {"api_model", o.model.api_model}};
 }
 
 void validate(const SweepOptions& o) {

@@ -25,9 +25,7 @@ struct SweepOptions {
   double max_time = 0;           // s; > 0 overrides every scenario's time limit (at most
                                  //   scenarios::kMaxEpisodeTime)
   std::string planner = agents::kDefaultPlanner;
-  std::string model_dir;         // model-backed policies; empty: the embedded default
-  std::string endpoint;          // openai-compatible policy: chat-completions URL
-  std::string api_model;         // openai-compatible policy: the request's model name
+  agents::ModelSettings model;   // --model, --endpoint, --api-model (agents/policies/policy.h)
   double trajectory_dt = 0.2;    // s between stored trajectory samples
   // Camera frames for policies that need them, made per episode from its seed (may be empty).
   std::function<FrameRenderer(std::uint64_t seed)> make_renderer;

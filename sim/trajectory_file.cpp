@@ -8,7 +8,7 @@
 
 #include "eval/metric_context.h"
 #include "sim/core/csv.h"
-#include "sim/core/input_error.h"
+#include "common/input_error.h"
 #include "sim/episode_output.h"
 
 namespace socnav::sim {

@@ -37,7 +37,7 @@ const NamedColour& colour_value(const scenarios::Value& v) {
 }
 
 // A number or a uniform range [lo, hi].
-double draw(const scenarios::Value* v, double fallback, double min, double max, sim::Rng& rng) {
+double draw(const scenarios::Value* v, double fallback, double min, double max, Rng& rng) {
   if (!v) return fallback;
   if (v->is_list()) {
     auto r = v->as_numbers();
@@ -50,7 +50,7 @@ double draw(const scenarios::Value* v, double fallback, double min, double max, 
   return v->as_number(min, max);
 }
 
-const NamedColour& draw_colour(const scenarios::Value* list, sim::Rng& rng, size_t fallback) {
+const NamedColour& draw_colour(const scenarios::Value* list, Rng& rng, size_t fallback) {
   if (!list) return kPalette[fallback % kPalette.size()];
   if (list->is_scalar()) return colour_value(*list);
   if (!list->is_list() || list->list.empty()) list->fail("expected a colour or a list of colours");
@@ -60,7 +60,7 @@ const NamedColour& draw_colour(const scenarios::Value* list, sim::Rng& rng, size
 }  // namespace
 
 sim::PersonAttributes sample_attributes(const scenarios::Value& dist,
-                                        const scenarios::Value& overrides, sim::Rng& rng) {
+                                        const scenarios::Value& overrides, Rng& rng) {
   static const std::vector<std::string> kKeys = {
       "radius", "height", "preferred_speed", "shirt", "trousers", "hat", "bag",
       "hat_probability", "bag_probability",

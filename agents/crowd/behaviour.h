@@ -14,7 +14,7 @@
 #include "scenarios/scenario.h"
 #include "sim/core/episode_log.h"
 #include "sim/core/map.h"
-#include "sim/core/rng.h"
+#include "common/rng.h"
 #include "sim/core/types.h"
 
 namespace socnav::agents {
@@ -23,7 +23,7 @@ struct BehaviourContext {
   const sim::Snapshot& snapshot;  // everyone's state at the start of this step
   const sim::StaticMap& map;
   double dt = 0.05;  // s
-  sim::Rng& rng;     // the crowd's own stream
+  Rng& rng;     // the crowd's own stream
   size_t self = 0;   // index of the person being asked
 };
 
@@ -83,7 +83,7 @@ struct Disc {
 };
 std::optional<sim::Vec2> sample_free_point(const std::vector<sim::Vec2>& polygon, double radius,
                                            const sim::StaticMap& map,
-                                           const std::vector<Disc>& others, sim::Rng& rng,
+                                           const std::vector<Disc>& others, Rng& rng,
                                            int tries = 200);
 double polygon_area(const std::vector<sim::Vec2>& polygon);
 

@@ -5,7 +5,7 @@
 #include <limits>
 
 #include "agents/crowd/behaviour.h"
-#include "sim/core/outside_file.h"
+#include "common/outside_file.h"
 
 namespace socnav::agents {
 namespace {
@@ -240,7 +240,7 @@ std::shared_ptr<const Tracks> replay_tracks(const scenarios::Value& file,
   if (setup.track_cache && setup.track_cache->count(key)) return setup.track_cache->at(key);
   // The one reader for outside files; a bad path is reported where file: is written.
   std::string text =
-      scenarios::read_named_file(file, path.string(), "", "track file", sim::kMaxOutsideFileBytes);
+      scenarios::read_named_file(file, path.string(), "", "track file", kMaxOutsideFileBytes);
   auto tracks = std::make_shared<const Tracks>(parse_tracks(text, path.string()));
   if (setup.track_cache) (*setup.track_cache)[key] = tracks;
   return tracks;
@@ -282,7 +282,7 @@ double polygon_area(const std::vector<Vec2>& poly) {
 
 std::optional<Vec2> sample_free_point(const std::vector<Vec2>& polygon, double radius,
                                       const sim::StaticMap& map, const std::vector<Disc>& others,
-                                      sim::Rng& rng, int tries) {
+                                      Rng& rng, int tries) {
   if (polygon.size() < 3) return std::nullopt;
   double x0 = polygon[0].x(), x1 = x0, y0 = polygon[0].y(), y1 = y0;
   for (const auto& p : polygon) {

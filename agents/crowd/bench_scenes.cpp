@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "sim/core/rng.h"
+#include "common/rng.h"
 
 namespace socnav::agents {
 
@@ -49,7 +49,7 @@ BenchScene make_bench_scene(const std::string& model, int people) {
     const double cell = std::sqrt(1.0 / 0.3);
     const size_t side = static_cast<size_t>(std::ceil(std::sqrt(static_cast<double>(n))));
     const double half = 0.5 * cell * static_cast<double>(side);
-    sim::Rng rng(42);
+    Rng rng(42);
     for (size_t i = 0; i < n; ++i) {
       const double x = (static_cast<double>(i % side) + 0.5) * cell - half + rng.uniform(-0.4, 0.4);
       const double y = (static_cast<double>(i / side) + 0.5) * cell - half + rng.uniform(-0.4, 0.4);

@@ -21,7 +21,7 @@ struct Crowd::Source {
   scenarios::Component behaviour;
   std::vector<size_t> pool;  // person indices
   double next_arrival = 0;   // s
-  sim::Rng rng;
+  Rng rng;
 };
 
 scenarios::Component component_from(const scenarios::Value& v, const std::string& default_type) {
@@ -79,10 +79,10 @@ double initial_heading(const scenarios::Component& behaviour, sim::Vec2 start, s
 }  // namespace
 
 Crowd::Crowd(const scenarios::Scenario& scenario, std::uint64_t seed)
-    : scenario_(scenario), rng_(sim::derive_seed(seed, "crowd")) {
-  sim::Rng attribute_rng(sim::derive_seed(seed, "attributes"));
+    : scenario_(scenario), rng_(derive_seed(seed, "crowd")) {
+  Rng attribute_rng(derive_seed(seed, "attributes"));
   {  // Check the crowd's distributions even when no person uses them (own stream: no shift).
-    sim::Rng check_rng(0);
+    Rng check_rng(0);
     sample_attributes(scenario.crowd.attributes, scenarios::Value{}, check_rng);
   }
   for (const auto& spec : scenario.crowd.people) {
@@ -155,7 +155,7 @@ BehaviourSetup Crowd::behaviour_setup(double person_radius) {
 void Crowd::add_person(const scenarios::Component& behaviour, const std::string& reaction,
                        const SourceLocation& where, const scenarios::Value& overrides,
                        sim::Vec2 start, std::optional<double> heading, int group,
-                       sim::Rng& attribute_rng, const sim::PersonAttributes* drawn) {
+                       Rng& attribute_rng, const sim::PersonAttributes* drawn) {
   const size_t index = people_.size();
   attributes_.push_back(
       drawn ? *drawn : sample_attributes(scenario_.crowd.attributes, overrides, attribute_rng));
@@ -180,11 +180,11 @@ void Crowd::add_person(const scenarios::Component& behaviour, const std::string&
   initial_.push_back(p);
 }
 
-void Crowd::add_spawns(std::uint64_t seed, sim::Rng& attribute_rng) {
+void Crowd::add_spawns(std::uint64_t seed, Rng& attribute_rng) {
   const scenarios::Value& spawns = scenario_.crowd.spawns;
   if (spawns.is_null()) return;
   if (!spawns.is_list()) spawns.fail("expected a list of spawn blocks");
-  sim::Rng place_rng(sim::derive_seed(seed, "crowd/spawn"));
+  Rng place_rng(derive_seed(seed, "crowd/spawn"));
   // Everyone placed so far (and the robot) must stay clear of new people.
   std::vector<Disc> placed;
   placed.push_back({scenario_.robot.start.position(), scenario_.robot.radius});
@@ -266,7 +266,7 @@ void Crowd::add_spawns(std::uint64_t seed, sim::Rng& attribute_rng) {
         behaviour.params.map.emplace_back("waypoints", points);
       }
       src.behaviour = behaviour;
-      src.rng = sim::Rng(sim::derive_seed(seed, "crowd/source/" + std::to_string(k)));
+      src.rng = Rng(derive_seed(seed, "crowd/source/" + std::to_string(k)));
       src.next_arrival = 0;  // the first person appears at once
       const long long max = s.integer("max", 20, 1, 10000);
       const sim::Vec2 parked = centroid(region);
@@ -286,7 +286,7 @@ void Crowd::add_spawns(std::uint64_t seed, sim::Rng& attribute_rng) {
 
 // One replayed person per track id of the file (or per id of `ids`), each exactly as a person
 // with `behaviour: {type: replay, id: ...}` and the block's other keys.
-void Crowd::add_replay_spawn(const scenarios::Value& s, sim::Rng& attribute_rng) {
+void Crowd::add_replay_spawn(const scenarios::Value& s, Rng& attribute_rng) {
   std::vector<std::string> keys = replay_keys();
   for (const char* k : {"type", "ids", "reaction", "attributes"}) keys.push_back(k);
   s.check_keys(keys);

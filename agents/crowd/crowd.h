@@ -16,7 +16,7 @@
 #include "agents/crowd/crowd_model.h"
 #include "agents/crowd/reactions.h"
 #include "scenarios/scenario.h"
-#include "sim/core/rng.h"
+#include "common/rng.h"
 #include "sim/core/types.h"
 
 namespace socnav::agents {
@@ -51,14 +51,14 @@ class Crowd {
   void add_person(const scenarios::Component& behaviour, const std::string& reaction,
                   const SourceLocation& where, const scenarios::Value& attribute_overrides,
                   sim::Vec2 start, std::optional<double> heading, int group,
-                  sim::Rng& attribute_rng, const sim::PersonAttributes* drawn = nullptr);
-  void add_spawns(std::uint64_t seed, sim::Rng& attribute_rng);
-  void add_replay_spawn(const scenarios::Value& spawn, sim::Rng& attribute_rng);
+                  Rng& attribute_rng, const sim::PersonAttributes* drawn = nullptr);
+  void add_spawns(std::uint64_t seed, Rng& attribute_rng);
+  void add_replay_spawn(const scenarios::Value& spawn, Rng& attribute_rng);
   BehaviourSetup behaviour_setup(double person_radius);
   void run_sources(const sim::Snapshot& snapshot, CrowdCommand& cmd, std::vector<bool>& fresh);
 
   const scenarios::Scenario& scenario_;
-  sim::Rng rng_;
+  Rng rng_;
   std::vector<sim::PersonAttributes> attributes_;
   std::vector<sim::PersonState> initial_;
   std::vector<Person> people_;
@@ -75,7 +75,7 @@ class Crowd {
 
 // Samples one person's attributes from the crowd's distributions and the person's overrides.
 sim::PersonAttributes sample_attributes(const scenarios::Value& crowd_distributions,
-                                        const scenarios::Value& overrides, sim::Rng& rng);
+                                        const scenarios::Value& overrides, Rng& rng);
 
 // A behaviour block written as a bare name or a map with `type` (scenarios' own rule).
 scenarios::Component component_from(const scenarios::Value& v, const std::string& default_type);

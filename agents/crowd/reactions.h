@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "agents/crowd/behaviour.h"
-#include "sim/core/input_error.h"
+#include "common/input_error.h"
 
 namespace socnav::agents {
 

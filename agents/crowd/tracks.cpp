@@ -5,8 +5,8 @@
 #include <sstream>
 
 #include "sim/core/csv.h"
-#include "sim/core/input_error.h"
-#include "sim/core/outside_file.h"
+#include "common/input_error.h"
+#include "common/outside_file.h"
 
 namespace socnav::agents {
 Tracks parse_tracks(const std::string& text, const std::string& file_name) {
@@ -65,7 +65,7 @@ Tracks parse_tracks(const std::string& text, const std::string& file_name) {
 }
 
 Tracks load_tracks(const std::string& path) {
-  return parse_tracks(sim::read_outside_file(path), path);
+  return parse_tracks(read_outside_file(path), path);
 }
 
 bool track_state(const std::vector<TrackSample>& track, double t, double time_scale,

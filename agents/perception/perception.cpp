@@ -3,12 +3,12 @@
 #include <cmath>
 
 #include "agents/perception/visibility.h"
-#include "sim/core/rng.h"
+#include "common/rng.h"
 
 namespace socnav::agents {
 
 PeopleDetector::PeopleDetector(const scenarios::PerceptionSpec& spec, std::uint64_t seed)
-    : spec_(spec), seed_(sim::derive_seed(seed, "perception")) {}
+    : spec_(spec), seed_(derive_seed(seed, "perception")) {}
 
 sim::Snapshot PeopleDetector::perceive(const sim::Snapshot& truth,
                                        const scenarios::Scenario& scenario, long step) {
@@ -25,7 +25,7 @@ sim::Snapshot PeopleDetector::perceive(const sim::Snapshot& truth,
   out.attributes.clear();
   // One generator per decision, and a fixed number of draws per person, so one person's
   // detection never shifts another's noise.
-  sim::Rng rng(seed_ + static_cast<std::uint64_t>(step) * 0x9e3779b97f4a7c15ULL);
+  Rng rng(seed_ + static_cast<std::uint64_t>(step) * 0x9e3779b97f4a7c15ULL);
   for (size_t i = 0; i < truth.people.size(); ++i) {
     const double miss = rng.uniform(), switch_draw = rng.uniform();
     const double nx = rng.normal(), ny = rng.normal(), nvx = rng.normal(), nvy = rng.normal();

@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "sim/core/rng.h"
+#include "common/rng.h"
 
 namespace socnav::agents {
 
@@ -21,7 +21,7 @@ void make_bench_scene(BenchScene& scene, int people, std::uint64_t seed, const A
   // A pillar in the middle, so routes are not all straight lines.
   scene.map.obstacles.push_back({{4.6, 3.6}, {5.4, 3.6}, {5.4, 4.4}, {4.6, 4.4}});
 
-  sim::Rng rng(sim::derive_seed(seed, "bench-scene"));
+  Rng rng(derive_seed(seed, "bench-scene"));
   PlanRequest& r = scene.request;
   r = PlanRequest{};
   r.t = 0;

@@ -26,7 +26,7 @@
 #include "agents/planning/route.h"
 #include "agents/planning/social_cost.h"
 #include "agents/planning/time_parameterize.h"
-#include "sim/core/rng.h"
+#include "common/rng.h"
 
 namespace socnav::agents {
 namespace {
@@ -155,7 +155,7 @@ class SubgoalRegion : public ob::GoalSampleableRegion {
 // from a process-wide sequence, which depends on thread scheduling).
 class SeededSampler : public ob::StateSampler {
  public:
-  SeededSampler(const ob::StateSpace* space, std::shared_ptr<sim::Rng> rng)
+  SeededSampler(const ob::StateSpace* space, std::shared_ptr<Rng> rng)
       : ob::StateSampler(space), seeded_(std::move(rng)) {}
   void sampleUniform(ob::State* s) override {
     const auto& b = bounds();
@@ -178,7 +178,7 @@ class SeededSampler : public ob::StateSampler {
     const auto& b = bounds();
     set_xy(s, std::clamp(x, b.low[0], b.high[0]), std::clamp(y, b.low[1], b.high[1]));
   }
-  std::shared_ptr<sim::Rng> seeded_;
+  std::shared_ptr<Rng> seeded_;
 };
 
 class SeededRRTstar : public og::RRTstar {
@@ -310,7 +310,7 @@ std::optional<OmplPlanner::Failure> OmplPlanner::search(
     const ob::OptimizationObjectivePtr& objective, Clock::time_point deadline, double budget_ms,
     std::uint64_t seed, std::vector<sim::Vec2>& points, bool& exact, Plan& out) const {
   const sim::Vec2 goal = pdef->getGoal()->as<SubgoalRegion>()->centre();
-  auto seed32 = static_cast<std::uint32_t>(sim::derive_seed(seed, "ompl-planner") & 0xffffffffu);
+  auto seed32 = static_cast<std::uint32_t>(derive_seed(seed, "ompl-planner") & 0xffffffffu);
   ob::PlannerPtr planner;
   if (config_.algorithm == "rrtstar") {
     auto p = std::make_shared<SeededRRTstar>(si, seed32);
@@ -406,7 +406,7 @@ Plan OmplPlanner::plan_drive(const PlanRequest& r, const ManeuverGoal& g, const 
   bounds.setLow(1, std::min(start.y(), g.subgoal.y()) - config_.window_margin);
   bounds.setHigh(1, std::max(start.y(), g.subgoal.y()) + config_.window_margin);
   space->setBounds(bounds);
-  auto rng = std::make_shared<sim::Rng>(sim::derive_seed(r.seed, "ompl-sampler"));
+  auto rng = std::make_shared<Rng>(derive_seed(r.seed, "ompl-sampler"));
   space->setStateSamplerAllocator(
       [rng](const ob::StateSpace* s) { return std::make_shared<SeededSampler>(s, rng); });
 

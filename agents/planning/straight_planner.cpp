@@ -5,7 +5,7 @@
 #include "agents/planning/maneuver.h"
 #include "agents/planning/ompl_planner.h"
 #include "agents/planning/planner.h"
-#include "sim/core/utf8.h"
+#include "common/utf8.h"
 
 namespace socnav::agents {
 namespace {
@@ -135,7 +135,7 @@ std::unique_ptr<Planner> make_planner(const std::string& name) {
   std::string known;
   for (const auto& n : planner_names()) known += (known.empty() ? "" : ", ") + n;
   throw std::invalid_argument(
-      sim::escape_for_message("unknown planner '" + name + "' (known: " + known + ")"));
+      escape_for_message("unknown planner '" + name + "' (known: " + known + ")"));
 }
 
 std::vector<std::string> planner_names() {

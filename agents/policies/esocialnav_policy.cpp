@@ -5,8 +5,8 @@
 
 #include "agents/planning/route_words.h"
 #include "model/esocialnav.h"
-#include "sim/core/input_error.h"
-#include "sim/core/rng.h"
+#include "common/input_error.h"
+#include "common/rng.h"
 
 namespace socnav::agents {
 namespace {
@@ -45,13 +45,13 @@ class EsocialnavPolicy : public Policy {
     generation_.max_new_tokens = static_cast<int>(p.integer("max_new_tokens", 128, 1, 4096));
     generation_.temperature = p.number("temperature", 0.0, 0.0, 10.0);
     generation_.top_p = p.number("top_p", 1.0, 0.01, 1.0);
-    seed_ = sim::derive_seed(options.seed, "esocialnav");
+    seed_ = derive_seed(options.seed, "esocialnav");
     budget_s_ = p.number("budget_s", 0.0, 0.0, 3600.0);
 
     model::EsocialnavLoadOptions load;
     load.threads = static_cast<int>(p.integer("threads", 1, 1, 64));
     load.task_system_prompt = p.boolean("task_prompt", false);
-    std::string dir = options.model_dir;
+    std::string dir = options.model.model_dir;
     if (dir.empty() && p.has("model")) {
       // A relative `model:` is relative to the scenario file that names it.
       const scenarios::Value& m = *p.find("model");
@@ -89,7 +89,7 @@ class EsocialnavPolicy : public Policy {
       return d;
     }
     model::GenerationOptions gen = generation_;
-    gen.seed = sim::derive_seed(seed_, "decision" + std::to_string(decisions_++));
+    gen.seed = derive_seed(seed_, "decision" + std::to_string(decisions_++));
     if (budget_s_ > 0)
       gen.deadline = std::chrono::steady_clock::now() +
                      std::chrono::microseconds(static_cast<long long>(budget_s_ * 1e6));

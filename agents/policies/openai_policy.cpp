@@ -71,12 +71,12 @@ std::unique_ptr<Policy> make_openai_policy(const scenarios::PolicySpec& spec,
   p.check_keys({"endpoint", "api_model", "question", "timeout_s", "connect_timeout_s", "retries",
                 "backoff_s", "max_tokens", "temperature", "observation"});
   model::ChatClientOptions o;
-  o.endpoint = !options.endpoint.empty() ? options.endpoint : p.string("endpoint", "");
+  o.endpoint = !options.model.endpoint.empty() ? options.model.endpoint : p.string("endpoint", "");
   if (o.endpoint.empty())
     throw std::invalid_argument(
         "policy openai-compatible needs an endpoint: --endpoint URL (or policy.endpoint in the "
         "scenario), e.g. http://127.0.0.1:8080 for `socnav serve`");
-  o.model = !options.api_model.empty() ? options.api_model : p.string("api_model", o.model);
+  o.model = !options.model.api_model.empty() ? options.model.api_model : p.string("api_model", o.model);
   o.timeout_s = p.number("timeout_s", o.timeout_s, 0.001, 3600);
   o.connect_timeout_s = p.number("connect_timeout_s", o.connect_timeout_s, 0.001, 600);
   o.retries = static_cast<int>(p.integer("retries", o.retries, 0, 20));

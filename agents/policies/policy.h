@@ -10,7 +10,7 @@
 
 #include "agents/action.h"
 #include "scenarios/scenario.h"
-#include "sim/core/image.h"
+#include "common/image.h"
 #include "sim/core/map.h"
 #include "sim/core/types.h"
 
@@ -22,7 +22,7 @@ struct Observation {
   // noise and track ids. Baselines and the oracle read this.
   const sim::Snapshot& snapshot;
   const scenarios::Scenario& scenario;    // map, goal, limits
-  const sim::Image* image = nullptr;      // egocentric frame, when the policy asked for one
+  const Image* image = nullptr;      // egocentric frame, when the policy asked for one
   // PRIVILEGED: the true state, whatever the perception setting (null: same as `snapshot`). A
   // policy that reads it uses what no real robot knows.
   const sim::Snapshot* privileged = nullptr;
@@ -46,11 +46,19 @@ class Policy {
   virtual Decision decide(const Observation& observation) = 0;
 };
 
+// Which model the model-backed policies load and where the API policy sends its requests: given
+// once on the command line (--model, --endpoint, --api-model) and carried as one value through
+// SweepOptions -> RunOptions -> PolicyOptions. Empty fields leave the scenario's or the
+// embedded default's in place.
+struct ModelSettings {
+  std::string model_dir;  // esocialnav: checkpoint folder; empty = the embedded default
+  std::string endpoint;   // openai-compatible: chat-completions URL (overrides the YAML)
+  std::string api_model;  // openai-compatible: the request's model name (overrides the YAML)
+};
+
 struct PolicyOptions {
-  std::string model_dir;      // for model-backed policies; empty = the embedded default
-  std::uint64_t seed = 0;     // episode seed (sampling, planner)
-  std::string endpoint;       // openai-compatible: chat-completions URL (overrides the YAML)
-  std::string api_model;      // openai-compatible: the request's model name (overrides the YAML)
+  ModelSettings model;
+  std::uint64_t seed = 0;  // episode seed (sampling, planner)
 };
 
 // Registry keyed by the name used on the command line and in YAML; an unknown name throws

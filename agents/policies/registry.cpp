@@ -8,8 +8,8 @@
 #include "agents/policies/baselines.h"
 #include "agents/policies/openai_policy.h"
 #include "agents/policies/oracle.h"
-#include "sim/core/input_error.h"
-#include "sim/core/utf8.h"
+#include "common/input_error.h"
+#include "common/utf8.h"
 
 namespace socnav::agents {
 namespace {
@@ -86,7 +86,7 @@ void register_policy(const std::string& name, PolicyFactory factory) {
   if (name.empty() || !factory) throw std::invalid_argument("register_policy: empty name or factory");
   for (const auto& n : policy_names())
     if (n == name)
-      throw std::invalid_argument(sim::escape_for_message("policy '" + name + "' already exists"));
+      throw std::invalid_argument(escape_for_message("policy '" + name + "' already exists"));
   std::lock_guard<std::mutex> lock(added_mutex());
   added().emplace_back(name, std::move(factory));
 }
@@ -124,7 +124,7 @@ std::unique_ptr<Policy> make_policy(const std::string& name, const scenarios::Po
     throw InputError(spec.params.where,
                      (spec.params.path.empty() ? "policy" : spec.params.path) + ": " + message);
   }
-  throw std::invalid_argument(sim::escape_for_message(message));
+  throw std::invalid_argument(escape_for_message(message));
 }
 
 }  // namespace socnav::agents

@@ -6,7 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "model/chat_template.h"
-#include "sim/core/input_error.h"
+#include "common/input_error.h"
 
 namespace socnav::model::train {
 namespace {

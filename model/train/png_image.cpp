@@ -9,7 +9,7 @@
 #include <iterator>
 #include <stdexcept>
 
-#include "sim/core/input_error.h"
+#include "common/input_error.h"
 
 namespace socnav::model::train {
 namespace {
@@ -47,7 +47,7 @@ void flush_bytes(png_structp) {}
 
 }  // namespace
 
-sim::Image decode_png(const std::vector<unsigned char>& bytes, const std::string& name) {
+Image decode_png(const std::vector<unsigned char>& bytes, const std::string& name) {
   const SourceLocation where{name, 0, 0};
   if (bytes.size() < 8 || png_sig_cmp(bytes.data(), 0, 8) != 0)
     throw InputError(where, "not a PNG file (bad signature)");
@@ -58,7 +58,7 @@ sim::Image decode_png(const std::vector<unsigned char>& bytes, const std::string
     png_destroy_read_struct(&png, &info, nullptr);
     throw std::runtime_error("libpng: out of memory");
   }
-  sim::Image image;
+  Image image;
   std::vector<png_bytep> rows;
   ReadCursor cursor{&bytes, 0};
   if (setjmp(png_jmpbuf(png))) {
@@ -94,14 +94,14 @@ sim::Image decode_png(const std::vector<unsigned char>& bytes, const std::string
   return image;
 }
 
-sim::Image read_png(const std::string& path) {
+Image read_png(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError({path, 0, 0}, "cannot open image file");
   std::vector<unsigned char> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   return decode_png(bytes, path);
 }
 
-std::vector<unsigned char> encode_png(const sim::Image& image) {
+std::vector<unsigned char> encode_png(const Image& image) {
   if (image.width <= 0 || image.height <= 0 ||
       image.rgb.size() != static_cast<size_t>(image.width) * image.height * 3)
     throw std::invalid_argument("encode_png: image size does not match its pixel buffer");
@@ -131,7 +131,7 @@ std::vector<unsigned char> encode_png(const sim::Image& image) {
   return out;
 }
 
-void write_png(const std::string& path, const sim::Image& image) {
+void write_png(const std::string& path, const Image& image) {
   const std::vector<unsigned char> bytes = encode_png(image);
   const std::string tmp = path + ".tmp";
   {

@@ -1,21 +1,21 @@
 #pragma once
-// PNG files <-> sim::Image (8-bit RGB), through libpng. The dataset exporter writes the frames
+// PNG files <-> Image (8-bit RGB), through libpng. The dataset exporter writes the frames
 // with it and the trainer and evaluator read them back, as the Python trainer reads the same
 // files. Reading accepts any PNG libpng decodes (grey, palette, alpha, 16-bit are converted to
 // 8-bit RGB); broken or truncated files throw InputError naming the file. Torch-free.
 #include <string>
 #include <vector>
 
-#include "sim/core/image.h"
+#include "common/image.h"
 
 namespace socnav::model::train {
 
-sim::Image read_png(const std::string& path);
+Image read_png(const std::string& path);
 // Decodes PNG bytes; `name_for_errors` stands in for the file name in messages.
-sim::Image decode_png(const std::vector<unsigned char>& bytes, const std::string& name_for_errors);
+Image decode_png(const std::vector<unsigned char>& bytes, const std::string& name_for_errors);
 // Encodes with fixed zlib settings, so the same pixels give the same bytes.
-std::vector<unsigned char> encode_png(const sim::Image& image);
+std::vector<unsigned char> encode_png(const Image& image);
 // Writes atomically (temporary file + rename).
-void write_png(const std::string& path, const sim::Image& image);
+void write_png(const std::string& path, const Image& image);
 
 }  // namespace socnav::model::train

@@ -6,8 +6,8 @@
 #include <iterator>
 #include <set>
 
-#include "sim/core/input_error.h"
-#include "sim/core/outside_file.h"
+#include "common/input_error.h"
+#include "common/outside_file.h"
 
 namespace socnav::model::train {
 namespace {
@@ -242,7 +242,7 @@ TrainConfig parse_train_config(const std::string& yaml, const std::string& name)
 
 TrainConfig load_train_config(const std::string& path) {
   // The one reader for outside files: a FIFO, device or folder is one error, not a hang.
-  return parse_train_config(sim::read_outside_file(path, kMaxTrainConfigBytes), path);
+  return parse_train_config(read_outside_file(path, kMaxTrainConfigBytes), path);
 }
 
 }  // namespace socnav::model::train

@@ -30,8 +30,8 @@
 #include "model/train/png_image.h"
 #include "model/vision.h"
 #include "model/vlm.h"
-#include "sim/core/input_error.h"
-#include "sim/core/rng.h"
+#include "common/input_error.h"
+#include "common/rng.h"
 
 namespace socnav::model::train {
 namespace {
@@ -283,7 +283,7 @@ struct LoopResult {
 std::vector<long> epoch_order(long n, std::uint64_t seed, const std::string& name, long epoch) {
   std::vector<long> order(static_cast<size_t>(n));
   for (long i = 0; i < n; ++i) order[static_cast<size_t>(i)] = i;
-  sim::Rng rng(sim::derive_seed(seed, name + "/epoch/" + std::to_string(epoch)));
+  Rng rng(derive_seed(seed, name + "/epoch/" + std::to_string(epoch)));
   for (long i = n - 1; i > 0; --i) std::swap(order[static_cast<size_t>(i)], order[rng.below(static_cast<std::uint64_t>(i + 1))]);
   return order;
 }
@@ -377,7 +377,7 @@ LoopResult run_loop(Loop& loop, AdamW& opt, const RunOptions& options, bool rest
     const std::vector<long> order = epoch_order(loop.examples, loop.seed, loop.name, epoch);
     std::vector<long> idx(order.begin() + in_epoch * batch,
                           order.begin() + std::min(loop.examples, (in_epoch + 1) * batch));
-    torch::manual_seed(sim::derive_seed(loop.seed, loop.name + "/step/" + std::to_string(s)));  // dropout
+    torch::manual_seed(derive_seed(loop.seed, loop.name + "/step/" + std::to_string(s)));  // dropout
     const double lr = learning_rate(s, total, loop.optim);
     StepStats st = loop.step(idx);
     if (loop.optim.grad_clip > 0) {
@@ -462,7 +462,7 @@ class PixelCache {
     auto it = cache_.find(image);
     if (it != cache_.end()) return it->second;
     const fs::path p = fs::path(data_) / image;
-    sim::Image im = read_png(p.string());
+    Image im = read_png(p.string());
     std::vector<float> v = preprocess_image(im, proc_);
     Tensor t = torch::from_blob(v.data(), {3, proc_.out_height(), proc_.out_width()}, torch::kFloat).clone();
     return cache_.emplace(image, std::move(t)).first->second;
@@ -607,7 +607,7 @@ LoopResult train_vision_facts(const TrainConfig& c, const VlmConfig& vc, VisionT
     auto m = std::find(fact_names.begin(), fact_names.end(), mirror_words(fact_names[k]));
     fact_mirror[k] = m == fact_names.end() ? static_cast<long>(k) : m - fact_names.begin();
   }
-  torch::manual_seed(sim::derive_seed(c.seed, "foundation/facts/init"));
+  torch::manual_seed(derive_seed(c.seed, "foundation/facts/init"));
   auto heads = std::make_shared<FactsHeads>(vc.vision.hidden_size, static_cast<int>(fact_names.size()),
                                             static_cast<int>(action_index.size()));
   AdamW opt;
@@ -709,9 +709,9 @@ StageResult train_foundation(const TrainConfig& c, const RunOptions& o) {
   // (a) The ViT: supervised facts and action (objective facts), or with a caption encoder and the
   // SigLIP sigmoid loss (objective siglip; captions: the perception answers).
   if (c.foundation.objective == "facts") {
-    torch::manual_seed(sim::derive_seed(c.seed, "foundation/vision/init"));
+    torch::manual_seed(derive_seed(c.seed, "foundation/vision/init"));
     auto tower = std::make_shared<VisionTower>(vc.vision, vc.layers_to_run());
-    init_module(*tower, 0.02, sim::derive_seed(c.seed, "foundation/vision"));
+    init_module(*tower, 0.02, derive_seed(c.seed, "foundation/vision"));
     tower->train(true);
     LoopResult lr = train_vision_facts(c, vc, *tower, dialogs, pixels, dir, o);
     if (!lr.complete) return interrupted("foundation", dir, lr);
@@ -721,12 +721,12 @@ StageResult train_foundation(const TrainConfig& c, const RunOptions& o) {
   } else {
     const FoundationSettings& f = c.foundation;
     LmConfig text = lm_config(c.model, *tok, f.text_hidden, f.text_layers, f.text_heads, 4 * f.text_hidden);
-    torch::manual_seed(sim::derive_seed(c.seed, "foundation/vision/init"));
+    torch::manual_seed(derive_seed(c.seed, "foundation/vision/init"));
     auto model = std::make_shared<SiglipModel>(vc.vision, text, f.embed_dim);
     // The towers' constructors leave embeddings and patch weights at zero: initialise as the VLM
     // does (N(0, 0.02), norms 1, biases 0), deterministically from the seed.
-    init_module(*model->vision, 0.02, sim::derive_seed(c.seed, "foundation/vision"));
-    init_module(*model->text_tower, 0.02, sim::derive_seed(c.seed, "foundation/text"));
+    init_module(*model->vision, 0.02, derive_seed(c.seed, "foundation/vision"));
+    init_module(*model->text_tower, 0.02, derive_seed(c.seed, "foundation/text"));
     model->train(true);
     std::vector<EncodedText> captions;
     std::vector<std::string> caption_text;
@@ -783,9 +783,9 @@ StageResult train_foundation(const TrainConfig& c, const RunOptions& o) {
   }
   // (b) The decoder LM on the text of the train split (every token of the formatted dialogs).
   {
-    torch::manual_seed(sim::derive_seed(c.seed, "foundation/lm/init"));
+    torch::manual_seed(derive_seed(c.seed, "foundation/lm/init"));
     auto lm = std::make_shared<LanguageModel>(vc.lm);
-    init_module(*lm, 0.02, sim::derive_seed(c.seed, "foundation/lm"));
+    init_module(*lm, 0.02, derive_seed(c.seed, "foundation/lm"));
     lm->train(true);
     std::vector<EncodedText> texts;
     for (const std::string& line : corpus_lines(dialogs, prefs, c.task_prompt)) {
@@ -876,7 +876,7 @@ StageResult train_sft(const TrainConfig& c, const RunOptions& o) {
   const fs::path foundation = fs::path(c.out) / "foundation";
   if (!fs::exists(foundation / "done.json"))
     throw std::invalid_argument("no foundation models in " + foundation.string() + ": run `socnav train foundation` first");
-  auto vlm = std::make_shared<Vlm>(vc, sim::derive_seed(c.seed, "sft/init"));
+  auto vlm = std::make_shared<Vlm>(vc, derive_seed(c.seed, "sft/init"));
   copy_weights(vlm->vision_tower(), (foundation / "vision.safetensors").string());
   copy_weights(vlm->language_model(), (foundation / "lm.safetensors").string());
   // projector | projector+lora | projector+lora+vision (the paper's Table 1) | full: vision,
@@ -890,7 +890,7 @@ StageResult train_sft(const TrainConfig& c, const RunOptions& o) {
     lc.alpha = s.lora.alpha;
     lc.dropout = s.lora.dropout;
     lc.target_modules = s.lora.targets;
-    lc.seed = sim::derive_seed(c.seed, "sft/lora");
+    lc.seed = derive_seed(c.seed, "sft/lora");
     vlm->add_lora(lc);
   }
   vlm->set_trainable(true, s.variant == "projector+lora+vision" || full, full, lora);
@@ -972,7 +972,7 @@ StageResult train_dpo(const TrainConfig& c, const RunOptions& o) {
   lc.alpha = d.lora.alpha;
   lc.dropout = d.lora.dropout;
   lc.target_modules = d.lora.targets;
-  lc.seed = sim::derive_seed(c.seed, "dpo/lora");
+  lc.seed = derive_seed(c.seed, "dpo/lora");
   vlm->add_lora(lc);
   vlm->set_trainable(false, false, false, true);
   const VlmConfig& vc = vlm->config();

@@ -7,8 +7,8 @@
 
 #include "agents/action.h"
 #include "sim/cli/command.h"
-#include "sim/core/input_error.h"
-#include "sim/core/utf8.h"
+#include "common/input_error.h"
+#include "common/utf8.h"
 
 namespace socnav::cli {
 namespace {
@@ -48,7 +48,7 @@ CommandRegistrar reg("action", [](CLI::App& app) -> std::function<int()> {
       // Answers are text: refuse bytes that are not UTF-8 (the JSON output could not hold them).
       for (size_t i = 0; i < texts->size(); ++i) {
         const std::string& t = (*texts)[i];
-        size_t bad = sim::utf8_invalid_offset(t);
+        size_t bad = utf8_invalid_offset(t);
         if (bad != std::string::npos) {
           char byte[8];
           std::snprintf(byte, sizeof byte, "0x%02X", static_cast<unsigned char>(t[bad]));

@@ -7,7 +7,7 @@
 #include "model/esocialnav.h"
 #include "model/http_codec.h"
 #include "sim/cli/command.h"
-#include "sim/core/utf8.h"
+#include "common/utf8.h"
 #include "sim/cli/option_ranges.h"
 
 namespace socnav::cli {
@@ -30,7 +30,7 @@ int run(const AskArgs& a) {
   if (a.max_tokens < 1) throw UsageError("--max-tokens must be >= 1");
   size_t prompt_bytes = 0;
   for (size_t i = 0; i < a.questions.size(); ++i) {
-    if (size_t bad = sim::utf8_invalid_offset(a.questions[i]); bad != std::string::npos)
+    if (size_t bad = utf8_invalid_offset(a.questions[i]); bad != std::string::npos)
       throw UsageError("question " + std::to_string(i + 1) + " is not valid UTF-8 (byte " +
                        std::to_string(bad) + ")");
     prompt_bytes += a.questions[i].size();
@@ -40,7 +40,7 @@ int run(const AskArgs& a) {
                      std::to_string(model::kMaxPromptBytes) + " bytes");
   // Before the model loads: the image's size is checked from its header, then it is decoded
   // (model::decode_image, the same path as `socnav serve`).
-  sim::Image image = model::read_image_file(a.image);
+  Image image = model::read_image_file(a.image);
   model::EsocialnavLoadOptions load;
   load.threads = a.threads;
   load.task_system_prompt = a.task_prompt;

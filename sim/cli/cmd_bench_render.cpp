@@ -15,7 +15,7 @@
 #include "scenarios/scenario.h"
 #include "sim/cli/bench.h"
 #include "sim/cli/option_ranges.h"
-#include "sim/core/rng.h"
+#include "common/rng.h"
 
 namespace socnav::cli {
 namespace {
@@ -55,7 +55,7 @@ policy:
 
 sim::Snapshot make_crowd(int n, std::uint64_t seed) {
   sim::Snapshot s;
-  sim::Rng rng(seed);
+  Rng rng(seed);
   for (int i = 0; i < n; ++i) {
     sim::PersonState p;
     p.id = i;

@@ -28,7 +28,7 @@
 #include "model/train/png_image.h"
 #include "sim/cli/command.h"
 #include "sim/cli/option_ranges.h"
-#include "sim/core/input_error.h"
+#include "common/input_error.h"
 #include "sim/episode_output.h"
 
 namespace socnav::cli {
@@ -168,7 +168,7 @@ int run(const EvalArgs& a) {
   model::GenerationOptions go;
   go.max_new_tokens = a.max_new_tokens;
   Progress progress("eval-model", static_cast<long>(items.size()));
-  std::map<std::string, sim::Image> images;
+  std::map<std::string, Image> images;
   double action_seconds = 0;
   long action_answers = 0;
   for (size_t i = 0; i < items.size(); ++i) {

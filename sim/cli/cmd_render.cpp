@@ -26,7 +26,7 @@ struct RenderArgs {
   std::uint64_t seed = 0;
   std::string policy;
   std::string planner = agents::kDefaultPlanner;  // the same episode `socnav run` gives
-  std::string model_dir;
+  agents::ModelSettings model;
 };
 
 int run(const RenderArgs& a) {
@@ -38,7 +38,7 @@ int run(const RenderArgs& a) {
   options.policy = a.policy;
   options.seed = a.seed;
   options.planner = a.planner;
-  options.model_dir = a.model_dir;
+  options.model = a.model;
   options.render_frame = default_frame_renderer(a.seed);
   sim::Episode episode(scenario, options);
   constexpr double kTimeTolerance = 1e-9;  // s
@@ -93,7 +93,7 @@ CommandRegistrar reg("render", [](CLI::App& app) -> std::function<int()> {
   cmd->add_option("--seed", args->seed, "Episode seed")->transform(SeedRange());
   cmd->add_option("--policy", args->policy, "Policy name (default: the scenario's policy)");
   cmd->add_option("--planner", args->planner, "Planner name")->capture_default_str();
-  cmd->add_option("--model", args->model_dir, "Model folder for model-backed policies");
+  add_model_options(cmd, &args->model);
   return [args] { return run(*args); };
 });
 

@@ -24,9 +24,7 @@ struct RunArgs {
   std::string out = "out/run";
   double max_time = 0;
   bool profile = false;
-  std::string model_dir;
-  std::string endpoint;
-  std::string api_model;
+  agents::ModelSettings model;
   std::string planner = agents::kDefaultPlanner;
   std::string metrics_profile = eval::kDefaultProfile;
   bool video = false, frames = false;
@@ -43,9 +41,7 @@ int run(const RunArgs& a) {
   options.policy = a.policy;
   options.seed = a.seed;
   options.max_time = a.max_time;
-  options.model_dir = a.model_dir;
-  options.endpoint = a.endpoint;
-  options.api_model = a.api_model;
+  options.model = a.model;
   options.planner = a.planner;
   // Only socnav-model links a renderer; socnav has handed off every run that would draw.
   std::unique_ptr<EpisodeRecorder> recorder;
@@ -94,10 +90,7 @@ CommandRegistrar reg("run", [](CLI::App& app) -> std::function<int()> {
   cmd->add_option("--out", args->out, "Output folder")->capture_default_str();
   cmd->add_option("--max-time", args->max_time, "Time limit in s (default: the scenario's)")
       ->check(RealRange(0, scenarios::kMaxEpisodeTime));
-  cmd->add_option("--model", args->model_dir, "Model folder for model-backed policies");
-  cmd->add_option("--endpoint", args->endpoint,
-                  "openai-compatible policy: chat-completions server URL");
-  cmd->add_option("--api-model", args->api_model, "openai-compatible policy: model name to request");
+  add_model_options(cmd, &args->model);
   cmd->add_option("--planner", args->planner, "Planner name")->capture_default_str();
   cmd->add_flag("--profile", args->profile, "Print wall time per pipeline stage");
   cmd->add_flag("--video", args->video, "Write DIR/episode.mp4: camera and top-down side by side");

@@ -10,7 +10,7 @@
 #include "eval/metrics.h"
 #include "scenarios/scenario.h"
 #include "sim/cli/command.h"
-#include "sim/core/outside_file.h"
+#include "common/outside_file.h"
 #include "sim/episode_output.h"
 #include "sim/trajectory_file.h"
 
@@ -48,7 +48,7 @@ sim::EpisodeFacts episode_facts(const ScoreArgs& a, scenarios::Scenario& scenari
       throw UsageError("no episode.json beside " + a.trajectory +
                        ": give --episode FILE or --scenario FILE (the robot's radius and goal)");
   }
-  return sim::episode_facts_from_json(sim::read_outside_file(path), path);
+  return sim::episode_facts_from_json(read_outside_file(path), path);
 }
 
 std::string format_value(double v) {
@@ -95,7 +95,7 @@ int run(const ScoreArgs& a) {
   if (a.format != "text" && a.format != "json")
     throw UsageError("--format must be text or json, got '" + a.format + "'");
   sim::EpisodeLog log =
-      sim::parse_trajectory_csv(sim::read_outside_file(a.trajectory), a.trajectory);
+      sim::parse_trajectory_csv(read_outside_file(a.trajectory), a.trajectory);
   scenarios::Scenario scenario;  // owns the map when the facts come from a scenario
   sim::EpisodeFacts facts = episode_facts(a, scenario);
   sim::apply_facts(log, facts);

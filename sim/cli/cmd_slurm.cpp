@@ -21,8 +21,8 @@
 #include "scenarios/suite.h"
 #include "sim/cli/command.h"
 #include "sim/cli/option_ranges.h"
-#include "sim/core/input_error.h"
-#include "sim/core/outside_file.h"
+#include "common/input_error.h"
+#include "common/outside_file.h"
 #include "sim/results_db.h"
 #include "sim/sweep.h"
 
@@ -43,9 +43,7 @@ struct SlurmArgs {
   std::string metrics_profile = eval::kDefaultProfile;
   double max_time = 0;
   std::string planner = agents::kDefaultPlanner;
-  std::string model_dir;
-  std::string endpoint;
-  std::string api_model;
+  agents::ModelSettings model;
   std::string status_dir;  // slurm status DIR
 };
 
@@ -69,7 +67,7 @@ std::string absolute(const std::string& p) {
 // The files socnav slurm keeps in DIR/slurm/ may have been edited or replaced by hand: read
 // them as outside files (regular files only, size-capped), so a FIFO or folder there is one
 // clear error instead of a hang.
-std::string read_text(const fs::path& p) { return sim::read_outside_file(p.string()); }
+std::string read_text(const fs::path& p) { return read_outside_file(p.string()); }
 
 void write_text(const fs::path& p, const std::string& text, bool executable) {
   fs::path tmp = p;
@@ -239,9 +237,9 @@ std::string sweep_script(const SlurmArgs& a, const Paths& p, const std::string& 
     extra += " --max-time " + t.str();
   }
   if (a.planner != agents::kDefaultPlanner) extra += " --planner " + quote(a.planner);
-  if (!a.model_dir.empty()) extra += " --model " + quote(a.model_dir);
-  if (!a.endpoint.empty()) extra += " --endpoint " + quote(a.endpoint);
-  if (!a.api_model.empty()) extra += " --api-model " + quote(a.api_model);
+  if (!a.model.model_dir.empty()) extra += " --model " + quote(a.model.model_dir);
+  if (!a.model.endpoint.empty()) extra += " --endpoint " + quote(a.model.endpoint);
+  if (!a.model.api_model.empty()) extra += " --api-model " + quote(a.model.api_model);
   return "#!/bin/bash\n"
          "# The sweep of suite " +
          suite_name +
@@ -350,9 +348,9 @@ void check_resumable(const std::map<std::string, std::string>& meta, const Slurm
   const std::map<std::string, std::string> want = {{"metrics_profile", a.metrics_profile},
                                                    {"max_time", std::to_string(a.max_time)},
                                                    {"planner", a.planner},
-                                                   {"model", a.model_dir},
-                                                   {"endpoint", a.endpoint},
-                                                   {"api_model", a.api_model}};
+                                                   {"model", a.model.model_dir},
+                                                   {"endpoint", a.model.endpoint},
+                                                   {"api_model", a.model.api_model}};
   for (const auto& [k, v] : want) {
     const std::string have = meta.count(k) ? meta.at(k) : "";
     if (have != v)
@@ -384,7 +382,7 @@ int run(SlurmArgs a) {
   p.out = absolute(a.out);
   p.slurm = (fs::path(p.out) / "slurm").string();
   p.logs = (fs::path(p.slurm) / "logs").string();
-  if (!a.model_dir.empty()) a.model_dir = absolute(a.model_dir);
+  if (!a.model.model_dir.empty()) a.model.model_dir = absolute(a.model.model_dir);
 
   // Shards of this folder still queued or running must not be submitted twice.
   std::vector<Submission> earlier = read_jobs(p.slurm);
@@ -569,9 +567,7 @@ CommandRegistrar reg("slurm", [](CLI::App& app) -> std::function<int()> {
   cmd->add_option("--max-time", a->max_time, "Passed to socnav sweep")
       ->check(RealRange(0, scenarios::kMaxEpisodeTime));
   cmd->add_option("--planner", a->planner, "Passed to socnav sweep")->capture_default_str();
-  cmd->add_option("--model", a->model_dir, "Passed to socnav sweep (made absolute)");
-  cmd->add_option("--endpoint", a->endpoint, "Passed to socnav sweep");
-  cmd->add_option("--api-model", a->api_model, "Passed to socnav sweep");
+  add_model_options(cmd, &a->model, " (passed to socnav sweep; --model made absolute)");
   auto* status_cmd = cmd->add_subcommand("status", "squeue/sacct state and per-shard progress");
   status_cmd->add_option("dir", a->status_dir, "Folder given to socnav slurm --out")->required();
   return [a, status_cmd, suite_opt, out_opt, tasks_opt] {

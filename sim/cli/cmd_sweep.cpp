@@ -24,9 +24,7 @@ struct SweepArgs {
   std::string metrics_profile = eval::kDefaultProfile;
   double max_time = 0;
   std::string planner = agents::kDefaultPlanner;
-  std::string model_dir;
-  std::string endpoint;
-  std::string api_model;
+  agents::ModelSettings model;
 };
 
 constexpr long kMaxShards = 1000000;
@@ -74,9 +72,7 @@ int run(const SweepArgs& a) {
   o.metrics_profile = a.metrics_profile;
   o.max_time = a.max_time;
   o.planner = a.planner;
-  o.model_dir = a.model_dir;
-  o.endpoint = a.endpoint;
-  o.api_model = a.api_model;
+  o.model = a.model;
   if (const RendererLink* renderer = linked_renderer())  // socnav-model only (model_handoff.h)
     o.make_renderer = renderer->frame_renderer;
   std::unique_ptr<Progress> progress;
@@ -133,10 +129,7 @@ CommandRegistrar reg("sweep", [](CLI::App& app) -> std::function<int()> {
                                              "scenario's)")
       ->check(RealRange(0, scenarios::kMaxEpisodeTime));
   cmd->add_option("--planner", a->planner, "Planner name")->capture_default_str();
-  cmd->add_option("--model", a->model_dir, "Model folder for model-backed policies");
-  cmd->add_option("--endpoint", a->endpoint,
-                  "openai-compatible policy: chat-completions URL (e.g. from socnav serve)");
-  cmd->add_option("--api-model", a->api_model, "openai-compatible policy: model name to request");
+  add_model_options(cmd, &a->model);
   return [a] { return run(*a); };
 });
 

@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "agents/policies/policy.h"
+
 namespace socnav::cli {
 
 // Adds the subcommand to `app` and returns the function that runs it after parsing; the
@@ -31,6 +33,17 @@ struct CommandRegistrar {
 struct UsageError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
+
+// --model, --endpoint and --api-model, the same for every command that runs policies. `what`
+// ends each help text (slurm: "passed to socnav sweep").
+inline void add_model_options(CLI::App* cmd, agents::ModelSettings* model,
+                              const std::string& what = "") {
+  cmd->add_option("--model", model->model_dir, "Model folder for model-backed policies" + what);
+  cmd->add_option("--endpoint", model->endpoint,
+                  "openai-compatible policy: chat-completions server URL" + what);
+  cmd->add_option("--api-model", model->api_model,
+                  "openai-compatible policy: model name to request" + what);
+}
 
 // Progress on long work: a bar with ETA on a terminal, plain lines otherwise (DESIGN.md §5).
 class Progress {

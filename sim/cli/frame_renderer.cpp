@@ -7,13 +7,13 @@
 #include "render/ego_renderer.h"
 #include "render/image_io.h"
 #include "render/topdown.h"
-#include "sim/core/rng.h"
+#include "common/rng.h"
 
 namespace socnav::cli {
 
 std::uint64_t frame_noise_seed(std::uint64_t noise_seed, double t) {
   // Time in microseconds: a different, reproducible noise pattern for every frame.
-  return sim::mix64(noise_seed ^ static_cast<std::uint64_t>(std::llround(t * 1e6)));
+  return mix64(noise_seed ^ static_cast<std::uint64_t>(std::llround(t * 1e6)));
 }
 
 sim::FrameRenderer default_frame_renderer(std::uint64_t noise_seed) {
@@ -40,7 +40,7 @@ class VideoAndFramesRecorder final : public EpisodeRecorder {
     std::vector<sim::Pose2> plan;
   };
   bool active() const { return !options_.video_path.empty() || !options_.frames_dir.empty(); }
-  void add_video_frame(const sim::Image& ego, const sim::Snapshot& snapshot,
+  void add_video_frame(const Image& ego, const sim::Snapshot& snapshot,
                        const scenarios::Scenario& scenario, const DecisionOverlay& overlay);
 
   Options options_;
@@ -63,13 +63,13 @@ void VideoAndFramesRecorder::attach(sim::RunOptions& run_options, const scenario
   run_options.on_decision = [this, &scenario, seed](const sim::Snapshot& snapshot,
                                                     const agents::Decision& decision,
                                                     const agents::Trajectory& trajectory,
-                                                    const sim::Image& frame) {
+                                                    const Image& frame) {
     DecisionOverlay overlay;
     overlay.t = snapshot.t;
     overlay.text = decision.text;
     for (const auto& p : trajectory.points) overlay.plan.push_back(p.pose);
     // The policy saw `frame` when it needed one; otherwise draw it now.
-    const sim::Image ego = frame.empty() ? default_frame_renderer(seed)(snapshot, scenario) : frame;
+    const Image ego = frame.empty() ? default_frame_renderer(seed)(snapshot, scenario) : frame;
     if (!options_.frames_dir.empty()) {
       char name[64];
       std::snprintf(name, sizeof name, "/decision_%04ld_t%.2f.png", decision_index_, snapshot.t);
@@ -81,12 +81,12 @@ void VideoAndFramesRecorder::attach(sim::RunOptions& run_options, const scenario
   };
 }
 
-void VideoAndFramesRecorder::add_video_frame(const sim::Image& ego, const sim::Snapshot& snapshot,
+void VideoAndFramesRecorder::add_video_frame(const Image& ego, const sim::Snapshot& snapshot,
                                               const scenarios::Scenario& scenario,
                                               const DecisionOverlay& overlay) {
   render::TopDownOptions td;
   td.size = ego.height;
-  sim::Image top = render::render_topdown(snapshot, scenario, {overlay.plan, overlay.text}, td);
+  Image top = render::render_topdown(snapshot, scenario, {overlay.plan, overlay.text}, td);
   video_->add(render::side_by_side(ego, top));
 }
 
@@ -103,7 +103,7 @@ void VideoAndFramesRecorder::finish(const sim::EpisodeResult& result,
       snapshot.t = step.t;
       snapshot.robot = step.robot;
       snapshot.people = step.people;
-      const sim::Image ego = default_frame_renderer(options_.noise_seed)(snapshot, scenario);
+      const Image ego = default_frame_renderer(options_.noise_seed)(snapshot, scenario);
       add_video_frame(ego, snapshot, scenario, next > 0 ? decisions_[next - 1] : none);
     }
   }

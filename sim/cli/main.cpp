@@ -6,7 +6,7 @@
 #include "agents/policies/policy.h"
 #include "sim/cli/command.h"
 #include "sim/cli/model_handoff.h"
-#include "sim/core/input_error.h"
+#include "common/input_error.h"
 
 namespace socnav::cli {
 

@@ -6,7 +6,7 @@
 #include <initializer_list>
 
 #include "sim/core/map.h"
-#include "sim/core/rng.h"
+#include "common/rng.h"
 
 namespace socnav::sim::dataset {
 namespace {

@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "agents/action.h"
-#include "sim/core/rng.h"
+#include "common/rng.h"
 #include "sim/dataset/annotator.h"
 
 namespace socnav::sim::dataset {

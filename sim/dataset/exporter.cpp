@@ -14,9 +14,9 @@
 #include "agents/planning/route_words.h"
 #include "agents/policies/policy.h"
 #include "model/train/png_image.h"
-#include "sim/core/input_error.h"
-#include "sim/core/outside_file.h"
-#include "sim/core/rng.h"
+#include "common/input_error.h"
+#include "common/outside_file.h"
+#include "common/rng.h"
 #include "sim/episode.h"
 #include "sim/dataset/facts.h"
 #include "sim/episode_output.h"
@@ -197,7 +197,7 @@ ExportSummary export_dataset(const scenarios::Suite& suite, const ExportOptions&
       RunOptions run;
       run.policy = summary.driver;
       run.seed = episode_seed;
-      run.model_dir = o.driver_model;
+      run.model.model_dir = o.driver_model;
       run.render_frame = o.driver_frames;
       // Under DAgger the teacher only labels: asked about the state the driver reached.
       std::unique_ptr<agents::Policy> teacher;

@@ -23,7 +23,7 @@
 
 #include "agents/perception/visibility.h"
 #include "scenarios/suite.h"
-#include "sim/core/image.h"
+#include "common/image.h"
 #include "sim/episode.h"
 #include "sim/dataset/annotator.h"
 #include "sim/dataset/dpo.h"

@@ -61,8 +61,8 @@ void BM_SafetensorsOpenAndView(benchmark::State& state) {
 }
 BENCHMARK(BM_SafetensorsOpenAndView)->Unit(benchmark::kMicrosecond);
 
-sim::Image test_frame(int side) {
-  sim::Image im;
+Image test_frame(int side) {
+  Image im;
   im.width = im.height = side;
   im.rgb.resize(static_cast<size_t>(side) * side * 3);
   for (size_t i = 0; i < im.rgb.size(); ++i) im.rgb[i] = static_cast<std::uint8_t>((i * 31) ^ (i >> 7));
@@ -70,7 +70,7 @@ sim::Image test_frame(int side) {
 }
 
 void BM_PngEncode(benchmark::State& state) {
-  sim::Image im = test_frame(static_cast<int>(state.range(0)));
+  Image im = test_frame(static_cast<int>(state.range(0)));
   for (auto _ : state) benchmark::DoNotOptimize(encode_png(im));
 }
 BENCHMARK(BM_PngEncode)->Arg(384)->Unit(benchmark::kMillisecond);
@@ -84,7 +84,7 @@ BENCHMARK(BM_PngDecode)->Arg(384)->Unit(benchmark::kMillisecond);
 
 // The same decision without sockets: request JSON built, parsed, image decoded, answered.
 void BM_DecisionNoSockets(benchmark::State& state) {
-  sim::Image im = test_frame(static_cast<int>(state.range(0)));
+  Image im = test_frame(static_cast<int>(state.range(0)));
   ChatClientOptions co;
   for (auto _ : state) {
     std::string body = chat_request_json(co, im, "What should the robot do?");
@@ -102,7 +102,7 @@ void BM_HttpDecisionRoundTrip(benchmark::State& state) {
   co.endpoint = server.url();
   co.retries = 0;
   ChatClient client(co);
-  sim::Image im = test_frame(static_cast<int>(state.range(0)));
+  Image im = test_frame(static_cast<int>(state.range(0)));
   for (auto _ : state) {
     ChatReply r = client.ask(im, "What should the robot do?");
     if (!r.ok) state.SkipWithError(r.status.c_str());

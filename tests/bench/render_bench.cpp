@@ -8,7 +8,7 @@
 #include "render/ego_renderer.h"
 #include "render/topdown.h"
 #include "scenarios/scenario.h"
-#include "sim/core/rng.h"
+#include "common/rng.h"
 
 namespace {
 
@@ -36,7 +36,7 @@ policy:
 
 sim::Snapshot crowd(int n) {
   sim::Snapshot s;
-  sim::Rng rng(3);
+  Rng rng(3);
   for (int i = 0; i < n; ++i) {
     sim::PersonState p;
     p.id = i;

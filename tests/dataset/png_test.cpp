@@ -5,13 +5,13 @@
 #include <fstream>
 
 #include "model/train/png_image.h"
-#include "sim/core/input_error.h"
+#include "common/input_error.h"
 
 namespace socnav::model::train {
 namespace {
 
-sim::Image gradient(int w, int h) {
-  sim::Image im;
+Image gradient(int w, int h) {
+  Image im;
   im.width = w;
   im.height = h;
   im.rgb.resize(static_cast<size_t>(w) * h * 3);
@@ -26,10 +26,10 @@ sim::Image gradient(int w, int h) {
 }
 
 TEST(Png, RoundTripAndDeterministicBytes) {
-  sim::Image im = gradient(37, 21);
+  Image im = gradient(37, 21);
   auto bytes = encode_png(im);
   EXPECT_EQ(bytes, encode_png(im));
-  sim::Image back = decode_png(bytes, "mem.png");
+  Image back = decode_png(bytes, "mem.png");
   EXPECT_EQ(back.width, 37);
   EXPECT_EQ(back.height, 21);
   EXPECT_EQ(back.rgb, im.rgb);

@@ -11,8 +11,8 @@
 
 #include "eval/metrics.h"
 #include "scenarios/scenario.h"
-#include "sim/core/input_error.h"
-#include "sim/core/outside_file.h"
+#include "common/input_error.h"
+#include "common/outside_file.h"
 #include "sim/episode.h"
 #include "sim/episode_output.h"
 #include "sim/trajectory_file.h"
@@ -150,7 +150,7 @@ TEST(Rescore, OutsideFilesMustBeRegularAndBounded) {
   fs::create_directories(dir);
   auto error_of_path = [](const std::string& path, std::uintmax_t cap) -> std::string {
     try {
-      sim::read_outside_file(path, cap);
+      read_outside_file(path, cap);
     } catch (const InputError& e) {
       return e.what();
     }

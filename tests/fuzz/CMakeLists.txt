@@ -35,7 +35,7 @@ if(CMAKE_SOURCE_DIR STREQUAL CMAKE_CURRENT_SOURCE_DIR)
   find_package(PkgConfig REQUIRED)
   pkg_check_modules(FUZZ_PCRE2 REQUIRED IMPORTED_TARGET libpcre2-8)
 
-  file(GLOB core_sources ${root}/sim/core/*.cpp)
+  file(GLOB core_sources ${root}/common/*.cpp ${root}/sim/core/*.cpp)
   add_library(fuzz_core STATIC ${core_sources})
   target_link_libraries(fuzz_core PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json PRIVATE box2d::box2d)
   file(GLOB scenario_sources ${root}/scenarios/*.cpp)

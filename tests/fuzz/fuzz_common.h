@@ -16,8 +16,8 @@
 #include <stdexcept>
 #include <string>
 
-#include "sim/core/input_error.h"
-#include "sim/core/utf8.h"
+#include "common/input_error.h"
+#include "common/utf8.h"
 
 #ifndef SOCNAV_SOURCE_DIR
 #error "SOCNAV_SOURCE_DIR must name the repository root"
@@ -33,7 +33,7 @@ inline std::string as_text(const std::uint8_t* data, size_t size) {
 inline void check_message(const std::string& what) {
   if (what.find('\n') != std::string::npos || what.find('\r') != std::string::npos)
     throw std::logic_error("error message spans lines: " + what);
-  if (!sim::is_valid_utf8(what)) throw std::logic_error("error message is not valid UTF-8");
+  if (!is_valid_utf8(what)) throw std::logic_error("error message is not valid UTF-8");
 }
 
 // Runs fn: an InputError is the expected end of bad input; anything else escapes (a finding).

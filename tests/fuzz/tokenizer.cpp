@@ -10,11 +10,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, size_t size) {
     auto tok = socnav::model::BpeTokenizer::from_json_text(text, "fuzz/tokenizer.json");
     std::vector<int> ids = tok->encode("What should the robot do? <|endoftext|> Turn left, slowly.");
     std::string back = tok->decode(ids, false);
-    if (!socnav::sim::is_valid_utf8(back)) throw std::logic_error("decode gave invalid UTF-8");
+    if (!socnav::is_valid_utf8(back)) throw std::logic_error("decode gave invalid UTF-8");
     std::vector<int> some;
     for (int id = -2; id < 300 && static_cast<size_t>(id + 2) <= tok->vocab_size() + 2; ++id)
       some.push_back(id);
-    if (!socnav::sim::is_valid_utf8(tok->decode(some, true)))
+    if (!socnav::is_valid_utf8(tok->decode(some, true)))
       throw std::logic_error("decode gave invalid UTF-8");
   });
   return 0;

@@ -11,7 +11,7 @@
 #include "model/layers.h"
 #include "model/lora.h"
 #include "model/vision.h"
-#include "sim/core/input_error.h"
+#include "common/input_error.h"
 
 namespace socnav::model {
 namespace {

@@ -15,14 +15,14 @@
 #include "model/tokenizer_trainer.h"
 #include "model/vlm.h"
 #include "scenarios/scenario.h"
-#include "sim/core/input_error.h"
+#include "common/input_error.h"
 
 namespace socnav {
 namespace {
 namespace fs = std::filesystem;
 
-sim::Image frame() {
-  sim::Image im;
+Image frame() {
+  Image im;
   im.width = 40;
   im.height = 32;
   im.rgb.resize(40 * 32 * 3);
@@ -92,10 +92,10 @@ TEST(EsocialnavPolicy, ParsesTheModelsAnswerIntoTheAction) {
   spec.name = "esocialnav";
   spec.params = scenarios::Value::empty_map();
   agents::PolicyOptions options;
-  options.model_dir = dir.string();
+  options.model.model_dir = dir.string();
   auto policy = agents::make_policy("esocialnav", spec, f.scenario, options);
   EXPECT_TRUE(policy->needs_image());
-  const sim::Image im = frame();
+  const Image im = frame();
   agents::Decision d = policy->decide({f.snapshot, f.scenario, &im});
   EXPECT_EQ(d.text, agents::format_action(stop));
   EXPECT_EQ(d.status, "ok");
@@ -125,7 +125,7 @@ TEST(EsocialnavPolicy, MissingModelFolderIsOneClearError) {
   spec.name = "esocialnav";
   spec.params = scenarios::Value::empty_map();
   agents::PolicyOptions options;
-  options.model_dir = "/nonexistent/esocialnav-model";
+  options.model.model_dir = "/nonexistent/esocialnav-model";
   try {
     agents::make_policy("esocialnav", spec, f.scenario, options);
     FAIL() << "expected an InputError";

@@ -7,14 +7,14 @@
 
 #include "model/config.h"
 #include "model/image_preprocess.h"
-#include "sim/core/input_error.h"
+#include "common/input_error.h"
 
 namespace socnav::model {
 namespace {
 using nlohmann::json;
 
-sim::Image pattern(int w, int h, int seed) {
-  sim::Image im;
+Image pattern(int w, int h, int seed) {
+  Image im;
   im.width = w;
   im.height = h;
   im.rgb.resize(static_cast<size_t>(w) * h * 3);
@@ -52,8 +52,8 @@ std::vector<double> reference_axis(const std::vector<double>& in, int out_size) 
   return out;
 }
 
-sim::Image reference_resize(const sim::Image& im, int w, int h) {
-  sim::Image mid{w, im.height, std::vector<uint8_t>(static_cast<size_t>(w) * im.height * 3)};
+Image reference_resize(const Image& im, int w, int h) {
+  Image mid{w, im.height, std::vector<uint8_t>(static_cast<size_t>(w) * im.height * 3)};
   for (int y = 0; y < im.height; ++y)
     for (int c = 0; c < 3; ++c) {
       std::vector<double> row(im.width);
@@ -62,7 +62,7 @@ sim::Image reference_resize(const sim::Image& im, int w, int h) {
       for (int x = 0; x < w; ++x)
         mid.rgb[(static_cast<size_t>(y) * w + x) * 3 + c] = static_cast<uint8_t>(r[x]);
     }
-  sim::Image out{w, h, std::vector<uint8_t>(static_cast<size_t>(w) * h * 3)};
+  Image out{w, h, std::vector<uint8_t>(static_cast<size_t>(w) * h * 3)};
   for (int x = 0; x < w; ++x)
     for (int c = 0; c < 3; ++c) {
       std::vector<double> col(im.height);
@@ -75,10 +75,10 @@ sim::Image reference_resize(const sim::Image& im, int w, int h) {
 }
 
 TEST(Preprocess, BicubicMatchesTheReferenceWithinFixedPointRounding) {
-  const sim::Image src = pattern(61, 47, 1);
+  const Image src = pattern(61, 47, 1);
   for (auto [w, h] : {std::pair{24, 24}, {96, 96}, {61, 20}, {130, 47}, {7, 5}}) {
     SCOPED_TRACE(std::to_string(w) + "x" + std::to_string(h));
-    sim::Image ours = resize_bicubic(src, w, h), ref = reference_resize(src, w, h);
+    Image ours = resize_bicubic(src, w, h), ref = reference_resize(src, w, h);
     ASSERT_EQ(ours.width, w);
     ASSERT_EQ(ours.height, h);
     int worst = 0;
@@ -95,25 +95,25 @@ TEST(Preprocess, BicubicMatchesTheReferenceWithinFixedPointRounding) {
   }
   // Same size is a copy; a flat image stays flat (weights sum to one, overshoot clipped).
   EXPECT_EQ(resize_bicubic(src, 61, 47).rgb, src.rgb);
-  sim::Image flat{10, 10, std::vector<uint8_t>(300, 200)};
+  Image flat{10, 10, std::vector<uint8_t>(300, 200)};
   for (uint8_t v : resize_bicubic(flat, 33, 7).rgb) EXPECT_EQ(v, 200);
 }
 
 TEST(Preprocess, SiglipProcessorResizesExactlyAndNormalises) {
   ImageProcessorConfig p =
       default_processor(vision_preset("tiny-siglip"));  // 32 x 32, mean/std 0.5
-  sim::Image im = pattern(50, 20, 2);                   // aspect not kept
+  Image im = pattern(50, 20, 2);                   // aspect not kept
   std::vector<float> px = preprocess_image(im, p);
   ASSERT_EQ(px.size(), 3u * 32 * 32);
-  sim::Image resized = resize_bicubic(im, 32, 32);
+  Image resized = resize_bicubic(im, 32, 32);
   for (int c = 0; c < 3; ++c)
     for (int i = 0; i < 32 * 32; i += 97) {
       float x = static_cast<float>(resized.rgb[i * 3 + c] * (1.0 / 255.0));
       EXPECT_EQ(px[c * 1024 + i], (x - 0.5f) / 0.5f);
     }
-  sim::Image empty;
+  Image empty;
   EXPECT_THROW(preprocess_image(empty, p), InputError);
-  sim::Image short_buffer{4, 4, std::vector<uint8_t>(10)};
+  Image short_buffer{4, 4, std::vector<uint8_t>(10)};
   EXPECT_THROW(preprocess_image(short_buffer, p), InputError);
 }
 
@@ -122,16 +122,16 @@ TEST(Preprocess, ClipResizesTheShortestEdgeThenCropsTheCentre) {
   ImageProcessorConfig p = default_processor(v);
   EXPECT_EQ(p.resize, ImageProcessorConfig::Resize::kShortestEdge);
   EXPECT_FLOAT_EQ(p.mean[0], 0.48145466f);
-  sim::Image im = pattern(64, 40, 3);  // -> 51 x 32 (int(32 * 64 / 40) = 51), crop 32 x 32 at x 9
+  Image im = pattern(64, 40, 3);  // -> 51 x 32 (int(32 * 64 / 40) = 51), crop 32 x 32 at x 9
   std::vector<float> px = preprocess_image(im, p);
   ASSERT_EQ(px.size(), 3u * 32 * 32);
-  sim::Image expected = center_crop(resize_bicubic(im, 51, 32), 32, 32);
-  sim::Image by_hand = resize_bicubic(im, 51, 32);
+  Image expected = center_crop(resize_bicubic(im, 51, 32), 32, 32);
+  Image by_hand = resize_bicubic(im, 51, 32);
   EXPECT_EQ(expected.pixel(0, 0)[1], by_hand.pixel(9, 0)[1]);
   const float x = static_cast<float>(expected.pixel(5, 7)[1] * (1.0 / 255.0));
   EXPECT_EQ(px[1 * 1024 + 7 * 32 + 5], (x - 0.4578275f) / 0.26130258f);
   // Pad to square (TinyLLaVA "pad"): the mean colour around the frame.
-  sim::Image sq = pad_to_square(pattern(6, 2, 4), {127, 127, 127});
+  Image sq = pad_to_square(pattern(6, 2, 4), {127, 127, 127});
   EXPECT_EQ(sq.width, 6);
   EXPECT_EQ(sq.height, 6);
   EXPECT_EQ(sq.pixel(0, 0)[0], 127);

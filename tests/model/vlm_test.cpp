@@ -21,7 +21,7 @@
 #include "model/safetensors.h"
 #include "model/tokenizer_trainer.h"
 #include "model/vision.h"
-#include "sim/core/input_error.h"
+#include "common/input_error.h"
 
 namespace socnav::model {
 namespace {
@@ -472,7 +472,7 @@ TEST(Esocialnav, AnswersFromAFolderAndReusesTheCache) {
   tok->save((dir / "tokenizer.json").string());
 
   auto model = EsocialnavModel::load(dir.string(), one_thread());
-  sim::Image frame;
+  Image frame;
   frame.width = 48;
   frame.height = 40;
   frame.rgb.resize(48 * 40 * 3);

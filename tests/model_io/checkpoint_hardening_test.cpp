@@ -22,7 +22,7 @@
 #include "model/safetensors.h"
 #include "model/vlm.h"
 #include "render/image_io.h"
-#include "sim/core/input_error.h"
+#include "common/input_error.h"
 #include "tests/model_io/scratch_dir_test.h"
 
 namespace socnav::model {
@@ -441,7 +441,7 @@ TEST_F(CheckpointHardening, HugeConfigsAreRefusedBeforeAllocation) {
 TEST_F(CheckpointHardening, TheCliAnswersEachLieWithExitTwoAndOneLine) {
   const fs::path socnav = fs::path(SOCNAV_BINARY_DIR) / "socnav";
   if (!fs::exists(socnav)) GTEST_SKIP() << "build/socnav not built";
-  sim::Image frame;
+  Image frame;
   frame.width = frame.height = 96;
   frame.rgb.assign(96 * 96 * 3, 128);
   const std::string png = (root_ / "frame.png").string();

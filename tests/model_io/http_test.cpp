@@ -13,15 +13,15 @@
 #include "model/http_client.h"
 #include "model/http_codec.h"
 #include "model/http_server.h"
-#include "sim/core/input_error.h"
+#include "common/input_error.h"
 
 namespace socnav::model {
 namespace {
 
 using Json = nlohmann::json;
 
-sim::Image solid(int w, int h, std::uint8_t r, std::uint8_t g, std::uint8_t b) {
-  sim::Image im;
+Image solid(int w, int h, std::uint8_t r, std::uint8_t g, std::uint8_t b) {
+  Image im;
   im.width = w;
   im.height = h;
   im.rgb.resize(static_cast<size_t>(w) * h * 3);
@@ -30,8 +30,8 @@ sim::Image solid(int w, int h, std::uint8_t r, std::uint8_t g, std::uint8_t b) {
 }
 
 // Bright on the left half, dark on the right.
-sim::Image left_bright(int w, int h) {
-  sim::Image im = solid(w, h, 20, 20, 20);
+Image left_bright(int w, int h) {
+  Image im = solid(w, h, 20, 20, 20);
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w / 2; ++x) {
       std::uint8_t* p = &im.rgb[(static_cast<size_t>(y) * w + x) * 3];
@@ -71,11 +71,11 @@ TEST(HttpCodec, Base64KnownVectorsAndErrors) {
 }
 
 TEST(HttpCodec, PngRoundTripIsLossless) {
-  sim::Image im = left_bright(17, 9);
+  Image im = left_bright(17, 9);
   im.rgb[5] = 77;
   std::string png = encode_png(im);
   EXPECT_EQ(png.substr(1, 3), "PNG");
-  sim::Image back = decode_image(png);
+  Image back = decode_image(png);
   EXPECT_EQ(back.width, 17);
   EXPECT_EQ(back.height, 9);
   EXPECT_EQ(back.rgb, im.rgb);  // channel order preserved
@@ -84,7 +84,7 @@ TEST(HttpCodec, PngRoundTripIsLossless) {
   EXPECT_THROW(decode_image(png, "frame", 10), std::invalid_argument);  // too many pixels
   EXPECT_THROW(data_url_bytes("http://example.com/x.png"), std::invalid_argument);
   EXPECT_THROW(data_url_bytes("data:image/png,raw"), std::invalid_argument);
-  EXPECT_THROW(encode_png(sim::Image{}), std::invalid_argument);
+  EXPECT_THROW(encode_png(Image{}), std::invalid_argument);
 }
 
 // JPEG frames (files PIL wrote, tests/data/frame_17x9*.jpg: red left half, blue right half) decode
@@ -92,7 +92,7 @@ TEST(HttpCodec, PngRoundTripIsLossless) {
 // one std::invalid_argument, never a crash or a message on stderr.
 TEST(HttpCodec, JpegDecodesToRgb) {
   const std::string dir = std::string(SOCNAV_SOURCE_DIR) + "/tests/data/";
-  const sim::Image colour = read_image_file(dir + "frame_17x9.jpg");
+  const Image colour = read_image_file(dir + "frame_17x9.jpg");
   ASSERT_EQ(colour.width, 17);
   ASSERT_EQ(colour.height, 9);
   const std::uint8_t* left = colour.pixel(2, 4);
@@ -101,7 +101,7 @@ TEST(HttpCodec, JpegDecodesToRgb) {
   EXPECT_LT(left[2], 90);
   EXPECT_GT(right[2], 150);
   EXPECT_LT(right[0], 90);
-  const sim::Image grey = read_image_file(dir + "frame_17x9_grey.jpg");
+  const Image grey = read_image_file(dir + "frame_17x9_grey.jpg");
   ASSERT_EQ(grey.rgb.size(), 17u * 9u * 3u);
   EXPECT_EQ(grey.pixel(3, 3)[0], grey.pixel(3, 3)[2]);
   EXPECT_THROW(read_image_file(dir + "frame_17x9_cmyk.jpg"), InputError);
@@ -112,7 +112,7 @@ TEST(HttpCodec, JpegDecodesToRgb) {
   }
   for (size_t cut : {bytes.size() / 2, bytes.size() - 40}) {
     try {
-      const sim::Image partial = decode_image(bytes.substr(0, cut), "frame");
+      const Image partial = decode_image(bytes.substr(0, cut), "frame");
       EXPECT_EQ(partial.width, 17);  // libjpeg may fill a truncated scan; the size still holds
     } catch (const std::invalid_argument& e) {
       EXPECT_NE(std::string(e.what()).find("frame"), std::string::npos) << e.what();
@@ -310,14 +310,14 @@ TEST(HttpServerClient, ServerErrorsAreRetriedClientErrorsAreNot) {
   ChatClientOptions o = client_for(server);
   o.retries = 2;
   o.backoff_s = 0.01;
-  ChatReply r500 = ChatClient(o).ask(sim::Image{}, "boom");
+  ChatReply r500 = ChatClient(o).ask(Image{}, "boom");
   EXPECT_FALSE(r500.ok);
   EXPECT_EQ(r500.http_status, 500);
   EXPECT_EQ(r500.attempts, 3);
   EXPECT_EQ(calls.load(), 3);
   EXPECT_NE(r500.status.find("model crashed"), std::string::npos) << r500.status;
   calls = 0;
-  ChatReply r400 = ChatClient(o).ask(sim::Image{}, "bad");
+  ChatReply r400 = ChatClient(o).ask(Image{}, "bad");
   EXPECT_EQ(r400.http_status, 400);
   EXPECT_EQ(r400.attempts, 1);
   EXPECT_EQ(calls.load(), 1);

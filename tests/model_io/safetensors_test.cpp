@@ -7,7 +7,7 @@
 #include <fstream>
 
 #include "model/safetensors.h"
-#include "sim/core/input_error.h"
+#include "common/input_error.h"
 #include "tests/model_io/scratch_dir_test.h"
 
 namespace socnav::model {

@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "sim/core/input_error.h"
+#include "common/input_error.h"
 
 namespace socnav::model {
 

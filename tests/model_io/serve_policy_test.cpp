@@ -28,8 +28,8 @@ namespace {
 namespace fs = std::filesystem;
 using Json = nlohmann::json;
 
-sim::Image frame(int w, int h, bool bright_left) {
-  sim::Image im;
+Image frame(int w, int h, bool bright_left) {
+  Image im;
   im.width = w;
   im.height = h;
   im.rgb.assign(static_cast<size_t>(w) * h * 3, 30);
@@ -84,7 +84,7 @@ TEST(ServeModel, HttpAnswersEqualInProcessAnswers) {
   model::GenerationOptions g;
   g.max_new_tokens = 8;
   for (bool left : {true, false}) {
-    sim::Image im = frame(40, 30, left);
+    Image im = frame(40, 30, left);
     model::ChatReply r = client.ask(im, "What should the robot do?");
     ASSERT_TRUE(r.ok) << r.status;
     EXPECT_EQ(r.text, local->ask(im, {"What should the robot do?"}, g));
@@ -98,7 +98,7 @@ TEST(ServeModel, HttpAnswersEqualInProcessAnswers) {
   Json out = Json::parse(raw.body);
   EXPECT_GT(out["usage"]["prompt_tokens"].get<int>(), 20);
   EXPECT_LE(out["usage"]["completion_tokens"].get<int>(), 5);
-  model::ChatReply no_image = client.ask(sim::Image{}, "What should the robot do?");
+  model::ChatReply no_image = client.ask(Image{}, "What should the robot do?");
   EXPECT_EQ(no_image.http_status, 400);
   EXPECT_NE(no_image.status.find("image"), std::string::npos);
   server.stop();
@@ -122,11 +122,11 @@ TEST(OpenAiPolicy, DecidesFromTheServersAnswer) {
   server.start();
   scenarios::Scenario scenario = scenarios::load_scenario_text(kScenario, "api_policy_test.yaml");
   agents::PolicyOptions po;
-  po.endpoint = server.url();  // the command line wins over the YAML's endpoint
+  po.model.endpoint = server.url();  // the command line wins over the YAML's endpoint
   auto policy = agents::make_policy("openai-compatible", scenario.policy, scenario, po);
   EXPECT_TRUE(policy->needs_image());
   sim::Snapshot snap;
-  sim::Image left = frame(64, 48, true);
+  Image left = frame(64, 48, true);
   agents::Decision d = policy->decide({snap, scenario, &left});
   EXPECT_EQ(d.status, "ok");
   EXPECT_EQ(d.text, "The robot should turn left at a slow speed.");
@@ -143,7 +143,7 @@ TEST(OpenAiPolicy, DecidesFromTheServersAnswer) {
 TEST(OpenAiPolicy, FailuresStopTheRobotWithAStatus) {
   scenarios::Scenario scenario = scenarios::load_scenario_text(kScenario, "api_policy_test.yaml");
   sim::Snapshot snap;
-  sim::Image im = frame(16, 16, true);
+  Image im = frame(16, 16, true);
   // The YAML's endpoint (port 1): nobody listens.
   auto dead = agents::make_policy("openai-compatible", scenario.policy, scenario, {});
   agents::Decision d = dead->decide({snap, scenario, &im});
@@ -156,7 +156,7 @@ TEST(OpenAiPolicy, FailuresStopTheRobotWithAStatus) {
   model::ChatServer server(so, [](const model::ChatQuery&) { return model::ChatAnswer{"Bananas are yellow.", 1, 1, "stop"}; });
   server.start();
   agents::PolicyOptions po;
-  po.endpoint = server.url();
+  po.model.endpoint = server.url();
   auto policy = agents::make_policy("openai-compatible", scenario.policy, scenario, po);
   agents::Decision u = policy->decide({snap, scenario, &im});
   EXPECT_EQ(u.action.maneuver, agents::Maneuver::kStop);
@@ -184,7 +184,7 @@ TEST(OpenAiPolicy, WholeEpisodeDecidesOverHttp) {
   scenarios::Scenario scenario = scenarios::load_scenario_text(kScenario, "api_policy_test.yaml");
   sim::RunOptions ro;
   ro.policy = "openai-compatible";
-  ro.endpoint = server.url();
+  ro.model.endpoint = server.url();
   ro.max_time = 1.6;  // decisions at 0, 0.5, 1.0, 1.5 s
   ro.render_frame = [](const sim::Snapshot&, const scenarios::Scenario&) { return frame(64, 48, false); };
   sim::EpisodeResult r = sim::run_episode(scenario, ro);
@@ -216,7 +216,7 @@ TEST(OpenAiPolicy, SameEpisodeAsTheEmbeddedModelInProcess) {
       "api_policy_test.yaml");
   sim::RunOptions over_http;
   over_http.policy = "openai-compatible";
-  over_http.endpoint = server.url();
+  over_http.model.endpoint = server.url();
   over_http.max_time = 1.6;
   over_http.render_frame = render;
   sim::RunOptions in_process = over_http;
@@ -251,7 +251,7 @@ TEST(OpenAiPolicy, SweepSendsEveryDecisionToTheGivenEndpoint) {
   o.jobs = 2;
   o.out_dir = (dir / "out").string();
   o.max_time = 1.1;  // decisions at 0, 0.5, 1.0 s
-  o.endpoint = server.url();
+  o.model.endpoint = server.url();
   o.make_renderer = [](std::uint64_t) {
     return [](const sim::Snapshot&, const scenarios::Scenario&) { return frame(64, 48, true); };
   };

@@ -30,7 +30,7 @@
 #include "model/http_server.h"
 #include "model/tokenizer_trainer.h"
 #include "model/vlm.h"
-#include "sim/core/input_error.h"
+#include "common/input_error.h"
 
 namespace socnav::model {
 namespace {
@@ -152,8 +152,8 @@ std::string chat(const std::string& text, const std::string& image_url = "") {
   return Json{{"messages", {{{"role", "user"}, {"content", content}}}}}.dump();
 }
 
-sim::Image gray(int w, int h) {
-  sim::Image im;
+Image gray(int w, int h) {
+  Image im;
   im.width = w;
   im.height = h;
   im.rgb.assign(static_cast<size_t>(w) * h * 3, 90);

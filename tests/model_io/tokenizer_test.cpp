@@ -11,7 +11,7 @@
 #include "model/tokenizer_bpe.h"
 #include "model/tokenizer_sentencepiece.h"
 #include "model/tokenizer_trainer.h"
-#include "sim/core/input_error.h"
+#include "common/input_error.h"
 #include "tests/model_io/scratch_dir_test.h"
 
 namespace socnav::model {

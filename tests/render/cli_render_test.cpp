@@ -43,7 +43,7 @@ TEST(CliRender, WritesFrameDepthIdsAndTopDown) {
   ASSERT_EQ(socnav("render " + kFrontal + " --t 2 --out " + d + "/f.png --depth " + d +
                    "/d.png --ids " + d + "/i.png --topdown " + d + "/t.png --seed 3"),
             0);
-  sim::Image frame = read_png(d + "/f.png");
+  Image frame = read_png(d + "/f.png");
   EXPECT_EQ(frame.width, 384);
   EXPECT_EQ(frame.height, 384);
   int w = 0, h = 0;
@@ -77,7 +77,7 @@ TEST(CliRender, RunWritesVideoAndDecisionFrames) {
   for (const auto& e : fs::directory_iterator(d + "/frames")) pngs += e.path().extension() == ".png";
   EXPECT_EQ(pngs, 6);
   EXPECT_EQ(count_video_frames(d + "/episode.mp4"), 6);
-  sim::Image first = read_video_frame(d + "/episode.mp4", 0);
+  Image first = read_video_frame(d + "/episode.mp4", 0);
   EXPECT_EQ(first.width, 2 * 384);  // camera and top-down side by side
   EXPECT_EQ(first.height, 384);
   // episode.json: one timing entry per decision, beside the decisions themselves.

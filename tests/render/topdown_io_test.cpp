@@ -6,7 +6,7 @@
 #include "render/image_io.h"
 #include "render/topdown.h"
 #include "render_test_util.h"
-#include "sim/core/input_error.h"
+#include "common/input_error.h"
 
 namespace socnav::render {
 namespace {
@@ -31,7 +31,7 @@ TEST(TopDown, DrawsPeopleRobotPlanAndText) {
   testing::add_person(s, 0.8, 3.0, 0.0, 0.0);
   s.people[2].group = 0;
   TopDownOptions options;  // 384 px over 16 m: 24 px per metre, robot in the centre
-  sim::Image plain = render_topdown(s, scenario, {}, options);
+  Image plain = render_topdown(s, scenario, {}, options);
   ASSERT_EQ(plain.width, 384);
   ASSERT_EQ(plain.height, 384);
   const std::uint8_t* person = plain.pixel(192 + 48, 192 - 3);  // beside the heading tick
@@ -43,7 +43,7 @@ TEST(TopDown, DrawsPeopleRobotPlanAndText) {
   TopDownOverlay overlay;
   for (int i = 0; i <= 10; ++i) overlay.plan.push_back({0.0, -0.3 * i, -M_PI / 2});
   overlay.text = "The robot should turn right at a slow speed.";
-  sim::Image with = render_topdown(s, scenario, overlay, options);
+  Image with = render_topdown(s, scenario, overlay, options);
   EXPECT_NE(with.rgb, plain.rgb);
   // The plan (downwards, -y) is drawn in blue below the robot.
   const std::uint8_t* plan = with.pixel(192, 192 + 48);
@@ -56,21 +56,21 @@ TEST(TopDown, DrawsPeopleRobotPlanAndText) {
 
 TEST(ImageIo, PngRoundTripsAndSideBySide) {
   auto dir = temp_dir("png");
-  sim::Image a;
+  Image a;
   a.width = 5;
   a.height = 3;
   for (int i = 0; i < 15; ++i) a.rgb.insert(a.rgb.end(), {static_cast<std::uint8_t>(i * 10), 7, 250});
   write_png((dir / "a.png").string(), a);
-  sim::Image back = read_png((dir / "a.png").string());
+  Image back = read_png((dir / "a.png").string());
   EXPECT_EQ(back.width, 5);
   EXPECT_EQ(back.height, 3);
   EXPECT_EQ(back.rgb, a.rgb);
 
-  sim::Image b;
+  Image b;
   b.width = 2;
   b.height = 5;
   b.rgb.assign(2 * 5 * 3, 99);
-  sim::Image ab = side_by_side(a, b);
+  Image ab = side_by_side(a, b);
   EXPECT_EQ(ab.width, 7);
   EXPECT_EQ(ab.height, 5);
   EXPECT_EQ(ab.pixel(0, 1)[0], a.pixel(0, 0)[0]);  // a is centred vertically
@@ -98,21 +98,21 @@ TEST(ImageIo, VideoHasEveryFrame) {
   {
     VideoWriter video(path, 10.0);
     for (int i = 0; i < 7; ++i) {
-      sim::Image f;
+      Image f;
       f.width = 64;
       f.height = 48;
       f.rgb.assign(64 * 48 * 3, static_cast<std::uint8_t>(30 * i));
       video.add(f);
     }
     EXPECT_EQ(video.frames(), 7);
-    sim::Image wrong;
+    Image wrong;
     wrong.width = 32;
     wrong.height = 32;
     wrong.rgb.assign(32 * 32 * 3, 0);
     EXPECT_THROW(video.add(wrong), std::invalid_argument);
   }
   EXPECT_EQ(count_video_frames(path), 7);
-  sim::Image last = read_video_frame(path, 6);
+  Image last = read_video_frame(path, 6);
   EXPECT_EQ(last.width, 64);
   EXPECT_NEAR(last.pixel(32, 24)[1], 180, 12);  // lossy codec: close, not equal
   EXPECT_THROW(VideoWriter((dir / "no" / "v.mp4").string(), 10.0).add(last), InputError);

@@ -19,7 +19,7 @@
 #include "scenarios/library.h"
 #include "scenarios/scenario.h"
 #include "scenarios/value.h"
-#include "sim/core/utf8.h"
+#include "common/utf8.h"
 
 namespace socnav::scenarios {
 namespace {
@@ -115,20 +115,20 @@ class Hardening : public ::testing::Test {
   fs::path dir_;
 };
 
-// The one UTF-8 check and the one escape for echoed input (sim/core/utf8.h).
+// The one UTF-8 check and the one escape for echoed input (common/utf8.h).
 TEST(HardeningText, Utf8CheckAndMessageEscape) {
-  EXPECT_EQ(sim::utf8_invalid_offset("caf\xC3\xA9 \xE2\x82\xAC \xF0\x9F\x98\x80"),
+  EXPECT_EQ(utf8_invalid_offset("caf\xC3\xA9 \xE2\x82\xAC \xF0\x9F\x98\x80"),
             std::string::npos);
-  EXPECT_EQ(sim::utf8_invalid_offset("ab\xC0\xAF"), 2u);         // overlong
-  EXPECT_EQ(sim::utf8_invalid_offset("\xF4\x90\x80\x80"), 0u);  // above U+10FFFF
-  EXPECT_EQ(sim::utf8_invalid_offset("\xED\xA0\x80"), 0u);       // surrogate
-  EXPECT_EQ(sim::utf8_invalid_offset("x\xE2\x82"), 1u);           // truncated
-  EXPECT_EQ(sim::escape_for_message("a\nb\r\tc\x01\x7F\xFF caf\xC3\xA9"),
+  EXPECT_EQ(utf8_invalid_offset("ab\xC0\xAF"), 2u);         // overlong
+  EXPECT_EQ(utf8_invalid_offset("\xF4\x90\x80\x80"), 0u);  // above U+10FFFF
+  EXPECT_EQ(utf8_invalid_offset("\xED\xA0\x80"), 0u);       // surrogate
+  EXPECT_EQ(utf8_invalid_offset("x\xE2\x82"), 1u);           // truncated
+  EXPECT_EQ(escape_for_message("a\nb\r\tc\x01\x7F\xFF caf\xC3\xA9"),
             "a\\nb\\r\\tc\\x01\\x7F\\xFF caf\xC3\xA9");
-  EXPECT_EQ(sim::escape_for_message("\xC2\x85|\xE2\x80\xA8|\xE2\x80\xA9"),
+  EXPECT_EQ(escape_for_message("\xC2\x85|\xE2\x80\xA8|\xE2\x80\xA9"),
             "\\u0085|\\u2028|\\u2029");  // NEL and line/paragraph separators
-  const std::string once = sim::escape_for_message("x\n\xFF");
-  EXPECT_EQ(sim::escape_for_message(once), once);  // idempotent: re-thrown messages stay as is
+  const std::string once = escape_for_message("x\n\xFF");
+  EXPECT_EQ(escape_for_message(once), once);  // idempotent: re-thrown messages stay as is
   InputError e({"f\ng.yaml", 2, 3}, "bad '\xFF\n'");
   EXPECT_STREQ(e.what(), "f\\ng.yaml:2:3: bad '\\xFF\\n'");
 }

@@ -21,7 +21,7 @@
 
 #include "scenarios/suite.h"
 #include "sim/cli/option_ranges.h"
-#include "sim/core/input_error.h"
+#include "common/input_error.h"
 #include "sim/results_db.h"
 #include "sim/sweep.h"
 

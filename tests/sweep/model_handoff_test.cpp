@@ -57,7 +57,7 @@ TEST(ModelHandoff, CameraPoliciesByNameAreThoseThatNeedImages) {
   const scenarios::Scenario scenario =
       scenarios::load_scenario(std::string(SOCNAV_SOURCE_DIR) + "/scenarios/canonical/frontal_approach.yaml");
   agents::PolicyOptions options;
-  options.endpoint = "http://127.0.0.1:9/v1/chat/completions";  // never contacted here
+  options.model.endpoint = "http://127.0.0.1:9/v1/chat/completions";  // never contacted here
   for (const auto& name : agents::policy_names()) {
     std::unique_ptr<agents::Policy> policy;
     ASSERT_NO_THROW(policy = agents::make_policy(name, scenarios::PolicySpec{}, scenario, options))

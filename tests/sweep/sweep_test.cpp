@@ -19,7 +19,7 @@
 
 #include "eval/regress.h"
 #include "eval/report.h"
-#include "sim/core/input_error.h"
+#include "common/input_error.h"
 #include "sim/results_db.h"
 #include "sim/sweep.h"
 
@@ -316,22 +316,22 @@ TEST(Sweep, ResumeRefusesAChangedScenario) {
   // Nor another model or endpoint for the model-backed policies.
   o = options(w.path("out"), 1);
   o.resume = true;
-  o.model_dir = w.path("other-model");
+  o.model.model_dir = w.path("other-model");
   try {
     sim::run_sweep(w.suite(false), o);
     FAIL() << "expected an InputError";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("cannot resume: model"), std::string::npos) << e.what();
   }
-  o.model_dir.clear();
-  o.endpoint = "http://127.0.0.1:1/v1/chat/completions";
+  o.model.model_dir.clear();
+  o.model.endpoint = "http://127.0.0.1:1/v1/chat/completions";
   EXPECT_THROW(sim::run_sweep(w.suite(false), o), InputError);
-  o.endpoint.clear();
+  o.model.endpoint.clear();
   o.max_time = 5;
   EXPECT_THROW(sim::run_sweep(w.suite(false), o), InputError);
   o.max_time = options(w.path("out"), 1).max_time;
   // The same options resume fine.
-  o.endpoint.clear();
+  o.model.endpoint.clear();
   EXPECT_NO_THROW(sim::run_sweep(w.suite(false), o));
 }
 

@@ -16,7 +16,7 @@
 #include "model/train/png_image.h"
 #include "model/train/train_config.h"
 #include "model/train/trainer.h"
-#include "sim/core/input_error.h"
+#include "common/input_error.h"
 #include "sim/dataset/exporter.h"
 
 namespace socnav::model::train {
@@ -155,7 +155,7 @@ TEST(SmokeTraining, EveryStageRunsAndTheModelAnswers) {
   go.max_new_tokens = 8;
   auto tests = read_conversations((dataset_dir() / "test.json").string());
   ASSERT_FALSE(tests.empty());
-  sim::Image frame = read_png((dataset_dir() / tests[0].image).string());
+  Image frame = read_png((dataset_dir() / tests[0].image).string());
   AskTimings t;
   model->ask(frame, {"What should the robot do?"}, go, &t);
   EXPECT_GT(t.generated_tokens, 0);

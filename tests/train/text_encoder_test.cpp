@@ -11,7 +11,7 @@
 #include "model/safetensors.h"
 #include "model/text_encoder.h"
 #include "model/tokenizer_trainer.h"
-#include "sim/core/input_error.h"
+#include "common/input_error.h"
 
 namespace socnav::model {
 namespace {

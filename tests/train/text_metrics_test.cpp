@@ -4,7 +4,7 @@
 #include <cmath>
 
 #include "eval/text_metrics.h"
-#include "sim/core/input_error.h"
+#include "common/input_error.h"
 
 namespace socnav::eval {
 namespace {

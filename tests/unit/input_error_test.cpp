@@ -3,7 +3,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "sim/core/input_error.h"
+#include "common/input_error.h"
 
 namespace socnav {
 namespace {

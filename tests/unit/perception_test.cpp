@@ -9,7 +9,7 @@
 
 #include "agents/perception/perception.h"
 #include "scenarios/scenario.h"
-#include "sim/core/input_error.h"
+#include "common/input_error.h"
 #include "sim/episode.h"
 #include "sim/episode_output.h"
 #include "tests/unit/canonical_text.h"

@@ -6,7 +6,7 @@
 #include <cstdint>
 #include <string_view>
 
-namespace socnav::sim {
+namespace socnav {
 
 // SplitMix64 mixing step; also used to derive independent sub-seeds.
 inline std::uint64_t mix64(std::uint64_t x) {
@@ -45,4 +45,4 @@ class Rng {
   std::uint64_t state_;
 };
 
-}  // namespace socnav::sim
+}  // namespace socnav

@@ -7,7 +7,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "sim/core/utf8.h"
+#include "common/utf8.h"
 
 namespace socnav {
 
@@ -42,9 +42,9 @@ inline SourceLocation json_error_location(const std::string& file, const std::st
 class InputError : public std::runtime_error {
  public:
   InputError(SourceLocation where, const std::string& message)
-      : std::runtime_error(sim::escape_for_message(where.str()) + ": " +
-                           sim::escape_for_message(message)),
-        where_(std::move(where)), message_(sim::escape_for_message(message)) {}
+      : std::runtime_error(escape_for_message(where.str()) + ": " +
+                           escape_for_message(message)),
+        where_(std::move(where)), message_(escape_for_message(message)) {}
   const SourceLocation& where() const { return where_; }
   const std::string& message() const { return message_; }
 

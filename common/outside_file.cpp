@@ -1,4 +1,4 @@
-#include "sim/core/outside_file.h"
+#include "common/outside_file.h"
 
 #include <sys/stat.h>
 
@@ -7,9 +7,9 @@
 #include <fstream>
 #include <sstream>
 
-#include "sim/core/input_error.h"
+#include "common/input_error.h"
 
-namespace socnav::sim {
+namespace socnav {
 
 std::string read_outside_file(const std::string& path, std::uintmax_t max_bytes) {
   auto fail = [&](const std::string& message) { throw InputError({path, 0, 0}, message); };
@@ -28,4 +28,4 @@ std::string read_outside_file(const std::string& path, std::uintmax_t max_bytes)
   return text.str();
 }
 
-}  // namespace socnav::sim
+}  // namespace socnav

@@ -5,7 +5,7 @@
 #include <cstdint>
 #include <string>
 
-namespace socnav::sim {
+namespace socnav {
 
 inline constexpr std::uintmax_t kMaxOutsideFileBytes = std::uintmax_t{1} << 30;  // 1 GiB
 
@@ -14,4 +14,4 @@ inline constexpr std::uintmax_t kMaxOutsideFileBytes = std::uintmax_t{1} << 30; 
 std::string read_outside_file(const std::string& path,
                               std::uintmax_t max_bytes = kMaxOutsideFileBytes);
 
-}  // namespace socnav::sim
+}  // namespace socnav

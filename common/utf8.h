@@ -7,7 +7,7 @@
 #include <string>
 #include <string_view>
 
-namespace socnav::sim {
+namespace socnav {
 
 // Length of the valid UTF-8 sequence starting at s[i] (1-4), or 0 when it is invalid
 // (overlong forms, surrogates and code points past U+10FFFF are invalid, as in RFC 3629).
@@ -97,4 +97,4 @@ inline std::string escape_for_message(std::string_view s) {
   return out;
 }
 
-}  // namespace socnav::sim
+}  // namespace socnav

@@ -4,7 +4,7 @@
 #include <cstdint>
 #include <vector>
 
-namespace socnav::sim {
+namespace socnav {
 
 struct Image {
   int width = 0, height = 0;
@@ -13,4 +13,4 @@ struct Image {
   const std::uint8_t* pixel(int x, int y) const { return &rgb[(static_cast<size_t>(y) * width + x) * 3]; }
 };
 
-}  // namespace socnav::sim
+}  // namespace socnav
