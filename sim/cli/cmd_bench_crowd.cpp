@@ -1,5 +1,6 @@
-// socnav bench crowd --model {sfm,orca,simple} --people N --steps S [--repeats R]: crowd-model
-// milliseconds per step on the scenes of agents/crowd/bench_scenes.h, printed as JSON.
+// socnav bench crowd --model {sfm,orca,simple} --people N[,M...] --steps S [--repeats R]:
+// crowd-model milliseconds per step on the scenes of agents/crowd/bench_scenes.h, printed as
+// JSON; with several sizes, also how the cost grows from the first to the last.
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -16,7 +17,7 @@ namespace {
 
 struct Args {
   std::string model = "orca";
-  int people = 250;
+  std::vector<int> people = {250};
   int steps = 200;
   int repeats = 5;
 };
@@ -35,12 +36,12 @@ double median(std::vector<double> v) {
   return m % 2 ? v[m / 2] : 0.5 * (v[m / 2 - 1] + v[m / 2]);
 }
 
-int run(const Args& a) {
-  if (a.steps < 1 || a.repeats < 1) throw UsageError("--steps and --repeats must be at least 1");
+// Median ms per step of `people` people over `a.steps` steps, a.repeats fresh scenes.
+nlohmann::json time_people(const Args& a, int people) {
   std::vector<double> runs, cpu_runs;
   std::string description;
   for (int r = 0; r < a.repeats; ++r) {
-    auto scene = agents::make_bench_scene(a.model, a.people);  // fresh scene: same work each run
+    auto scene = agents::make_bench_scene(a.model, people);  // fresh scene: same work each run
     description = scene.description;
     for (int k = 0; k < 20; ++k) scene.step();  // leave the start configuration
     const double cpu_start = thread_cpu_s();
@@ -50,12 +51,33 @@ int run(const Args& a) {
     runs.push_back(ms / a.steps);
     cpu_runs.push_back(1e3 * (thread_cpu_s() - cpu_start) / a.steps);
   }
-  nlohmann::json out = {{"bench", "crowd"},          {"model", a.model},
-                        {"people", a.people},        {"steps", a.steps},
-                        {"repeats", a.repeats},      {"scene", description},
-                        {"ms_per_step", median(runs)}, {"ms_per_step_runs", runs},
-                        {"cpu_ms_per_step", median(cpu_runs)}, {"cpu_ms_per_step_runs", cpu_runs},
-                        {"threads", 1}};
+  return {{"people", people},
+          {"scene", description},
+          {"ms_per_step", median(runs)},
+          {"ms_per_step_runs", runs},
+          {"cpu_ms_per_step", median(cpu_runs)},
+          {"cpu_ms_per_step_runs", cpu_runs}};
+}
+
+int run(const Args& a) {
+  if (a.steps < 1 || a.repeats < 1) throw UsageError("--steps and --repeats must be at least 1");
+  std::vector<nlohmann::json> sizes;
+  for (int people : a.people) sizes.push_back(time_people(a, people));
+  // One size: its figures at the top level. Several: each in by_people, plus how the cost grows
+  // from the first to the last (linear growth would be last/first people).
+  nlohmann::json out = sizes.size() == 1 ? sizes.front() : nlohmann::json::object();
+  out.update({{"bench", "crowd"}, {"model", a.model}, {"steps", a.steps}, {"repeats", a.repeats},
+              {"threads", 1}});
+  if (sizes.size() > 1) {
+    const nlohmann::json& first = sizes.front();
+    const nlohmann::json& last = sizes.back();
+    out["by_people"] = sizes;
+    out["scaling"] = {
+        {"from_people", first["people"]},
+        {"to_people", last["people"]},
+        {"people_ratio", last["people"].get<double>() / first["people"].get<double>()},
+        {"cpu_ms_ratio", last["cpu_ms_per_step"].get<double>() / first["cpu_ms_per_step"].get<double>()}};
+  }
   std::printf("%s\n", out.dump(2).c_str());
   return 0;
 }
@@ -66,7 +88,11 @@ BenchRegistrar reg("crowd", [](CLI::App& app) -> std::function<int()> {
   cmd->add_option("--model", args->model, "Crowd model")
       ->check(CLI::IsMember({"orca", "sfm", "simple"}))
       ->capture_default_str();
-  cmd->add_option("--people", args->people, "Number of people")->transform(IntRange(1, 100000))->capture_default_str();
+  cmd->add_option("--people", args->people,
+                  "Number of people; several (--people 100,1000) also report the cost ratio")
+      ->delimiter(',')
+      ->transform(IntRange(1, 100000))
+      ->capture_default_str();
   cmd->add_option("--steps", args->steps, "Timed steps per run")->transform(IntRange(1, 1000000))->capture_default_str();
   cmd->add_option("--repeats", args->repeats, "Runs; the median is reported")->transform(IntRange(1, 1000))->capture_default_str();
   return [args] { return run(*args); };
