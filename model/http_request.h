@@ -54,6 +54,9 @@ class HttpRequestDecoder {
   // in the middle of a request).
   bool started() const { return started_; }
   const HttpRequest& request() const { return request_; }
+  // Bytes this decoder holds for the current request (its input buffer and the body so far):
+  // what the server's memory budget across connections counts.
+  size_t buffered_bytes() const { return buf_.size() + request_.body.size(); }
   HttpRequest take() { return std::move(request_); }
   // Starts on the next request with the bytes already buffered; returns its state.
   State next();

@@ -248,6 +248,7 @@ void ServerOptions::validate() const {
   positive(workers, "workers");
   positive(queue_limit, "queue_limit");
   positive(max_connections, "max_connections");
+  positive(static_cast<double>(max_request_bytes_total), "max_request_bytes_total");
 }
 
 namespace {
@@ -304,6 +305,7 @@ struct Connection {
   bool close_after_write = false;
   bool continue_sent = false;
   bool request_started = false;
+  size_t held_bytes = 0;  // decoder.buffered_bytes() as last counted in Impl::held_total
   Clock::time_point idle_since, request_start, write_start, drain_until;
 
   explicit Connection(const HttpLimits& limits) : decoder(limits) {}
@@ -345,6 +347,10 @@ struct ChatServer::Impl {
   std::vector<Done> done;
   std::mutex answer_mutex;  // the model answers one request at a time
   std::atomic<int> waiting{0};  // queued or being answered
+  // The memory budget (ServerOptions::max_request_bytes_total): request bytes the decoders hold
+  // (I/O thread only) and bodies queued or being answered (released by the workers).
+  size_t held_total = 0;
+  std::atomic<size_t> queued_bytes{0};
 
   ~Impl() {
     if (listen_fd >= 0) ::close(listen_fd);
@@ -381,6 +387,7 @@ struct ChatServer::Impl {
         queue.pop_front();
       }
       auto [status, body] = handle_chat_completion(job.body, options, locked);
+      queued_bytes -= job.body.size();
       job.body = std::string();
       ++served;
       {
@@ -434,6 +441,7 @@ struct ChatServer::Impl {
                 false, "Retry-After: 1\r\n");
         return;
       }
+      queued_bytes += request.body.size();
       queue.push_back({c.id, std::move(request.body)});
       ++waiting;
       c.phase = Connection::Phase::kWaiting;
@@ -462,6 +470,28 @@ struct ChatServer::Impl {
     } else if (state == State::kComplete) {
       dispatch(c, c.decoder.take());
     }
+    count_held(c);
+  }
+
+  void count_held(Connection& c) {
+    const size_t now = c.decoder.buffered_bytes();
+    held_total = held_total - c.held_bytes + now;
+    c.held_bytes = now;
+  }
+
+  // After new bytes: a request still arriving that takes the server past its memory budget is
+  // refused (503) and its bytes dropped; requests already whole are not affected.
+  void enforce_budget(Connection& c) {
+    if (c.phase != Connection::Phase::kReading || !c.decoder.started()) return;
+    if (held_total + queued_bytes.load() <= options.max_request_bytes_total) return;
+    c.decoder = HttpRequestDecoder(limits());
+    count_held(c);
+    c.keep_alive = false;
+    respond(c, 503,
+            error_json("server busy: requests under way hold more than " +
+                           std::to_string(options.max_request_bytes_total) +
+                           " bytes; retry later", "server_error"),
+            true, "Retry-After: 1\r\n");
   }
 
   // Reads what is there (a bounded amount per call, for fairness). Returns false to close.
@@ -475,6 +505,7 @@ struct ChatServer::Impl {
         return errno == EAGAIN || errno == EWOULDBLOCK;
       }
       advance(c, c.decoder.feed(buf, static_cast<size_t>(n)));
+      enforce_budget(c);
     }
     return true;
   }
@@ -556,6 +587,7 @@ struct ChatServer::Impl {
   void close_connection(std::uint64_t id) {
     auto it = connections.find(id);
     if (it == connections.end()) return;
+    held_total -= it->second->held_bytes;
     ::close(it->second->fd);
     connections.erase(it);
   }

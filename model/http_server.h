@@ -84,6 +84,10 @@ struct ServerOptions {
   int workers = 2;                       // threads decoding chat requests (answers: one at a time)
   int queue_limit = 64;                  // chat requests waiting for a worker; 503 above
   int max_connections = 512;             // then the longest-idle one is closed, or 503
+  // Bytes of all requests being received or waiting for an answer, across connections: the
+  // request whose bytes would pass it gets 503 and its connection closes (512 connections x
+  // max_body_bytes would otherwise be 16 GiB).
+  size_t max_request_bytes_total = 256u << 20;
   void validate() const;                 // throws std::invalid_argument
 };
 

@@ -605,6 +605,45 @@ TEST(ServerHardeningSocket, ConnectionCapClosesTheLongestIdle) {
   server.stop();
 }
 
+// A memory budget across connections: many clients each within max_body_bytes cannot together
+// make the server hold more than max_request_bytes_total. The one that would pass it gets 503 and
+// is closed; the others' requests complete, and a small request afterwards is served.
+TEST(ServerHardeningSocket, RequestsUnderWayShareOneMemoryBudget) {
+  ServerOptions o = local();
+  o.max_body_bytes = 1u << 20;
+  o.max_request_bytes_total = 1u << 20;
+  ChatServer server(o, image_rule_answer);
+  server.start();
+  const int port = server.port();
+  const std::string body = chat("hello");
+  auto head_for = [](size_t length) {
+    return "POST /v1/chat/completions HTTP/1.1\r\nContent-Type: application/json\r\n"
+           "Content-Length: " + std::to_string(length) + "\r\n\r\n";
+  };
+  const std::string padded = body + std::string(450000 - body.size(), ' ');  // valid JSON
+  // Two clients send 300 KB of their 450 KB bodies: about 600 KB held, within the 1 MiB budget.
+  int a = connect_to(port), b = connect_to(port);
+  ASSERT_TRUE(send_all(a, head_for(padded.size()) + padded.substr(0, 300000)));
+  ASSERT_TRUE(send_all(b, head_for(padded.size()) + padded.substr(0, 300000)));
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  // A third one's 500 KB (of 900 KB) would make 1.1 MB: refused.
+  int c = connect_to(port);
+  ASSERT_TRUE(send_all(c, head_for(900000) + std::string(500000, ' ')));
+  Response refused = read_response(c, 10, true);
+  EXPECT_EQ(refused.status, 503) << refused.head << refused.body;
+  EXPECT_NE(refused.body.find("server busy"), std::string::npos) << refused.body;
+  EXPECT_TRUE(refused.closed);
+  // The first two finish their bodies and are answered (one after the other: a whole body waiting
+  // for its answer counts too).
+  ASSERT_TRUE(send_all(a, padded.substr(300000)));
+  EXPECT_EQ(read_response(a).status, 200);
+  ASSERT_TRUE(send_all(b, padded.substr(300000)));
+  EXPECT_EQ(read_response(b).status, 200);
+  EXPECT_EQ(round_trip(port, post(body)).status, 200);  // the budget is free again
+  for (int fd : {a, b, c}) ::close(fd);
+  server.stop();
+}
+
 TEST(ServerHardeningSocket, OptionsAreValidated) {
   ServerOptions o;
   o.workers = 0;
