@@ -31,7 +31,6 @@ class VideoAndFramesRecorder final : public EpisodeRecorder {
   explicit VideoAndFramesRecorder(Options options) : options_(std::move(options)) {}
   void attach(sim::RunOptions& run_options, const scenarios::Scenario& scenario) override;
   void finish(const sim::EpisodeResult& result, const scenarios::Scenario& scenario) override;
-  long video_frames() const override { return video_ ? video_->frames() : 0; }
 
  private:
   struct DecisionOverlay {

@@ -27,7 +27,6 @@ class EpisodeRecorder {
   virtual ~EpisodeRecorder() = default;
   virtual void attach(sim::RunOptions& run_options, const scenarios::Scenario& scenario) = 0;
   virtual void finish(const sim::EpisodeResult& result, const scenarios::Scenario& scenario) = 0;
-  virtual long video_frames() const = 0;
 };
 
 // The renderer as this program links it.

@@ -48,7 +48,7 @@ if(CMAKE_SOURCE_DIR STREQUAL CMAKE_CURRENT_SOURCE_DIR)
   set(extra_scenario fuzz_scenarios)
   set(extra_suite fuzz_scenarios)
   set(extra_tracks ${root}/agents/crowd/tracks.cpp)
-  set(extra_trajectory ${root}/sim/trajectory_file.cpp)
+  set(extra_trajectory ${root}/sim/trajectory_file.cpp ${root}/eval/metric_context.cpp)
   set(extra_safetensors ${root}/model/safetensors.cpp fuzz_model_io)
   set(extra_config fuzz_model_io)
   set(extra_tokenizer ${root}/model/tokenizer.cpp ${root}/model/tokenizer_bpe.cpp
