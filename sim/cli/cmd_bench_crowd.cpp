@@ -5,7 +5,6 @@
 #include <chrono>
 #include <cstdio>
 #include <ctime>
-
 #include <nlohmann/json.hpp>
 
 #include "agents/crowd/bench_scenes.h"
@@ -47,7 +46,8 @@ nlohmann::json time_people(const Args& a, int people) {
     const double cpu_start = thread_cpu_s();
     auto start = std::chrono::steady_clock::now();
     for (int k = 0; k < a.steps; ++k) scene.step();
-    double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    double ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     runs.push_back(ms / a.steps);
     cpu_runs.push_back(1e3 * (thread_cpu_s() - cpu_start) / a.steps);
   }
@@ -66,7 +66,10 @@ int run(const Args& a) {
   // One size: its figures at the top level. Several: each in by_people, plus how the cost grows
   // from the first to the last (linear growth would be last/first people).
   nlohmann::json out = sizes.size() == 1 ? sizes.front() : nlohmann::json::object();
-  out.update({{"bench", "crowd"}, {"model", a.model}, {"steps", a.steps}, {"repeats", a.repeats},
+  out.update({{"bench", "crowd"},
+              {"model", a.model},
+              {"steps", a.steps},
+              {"repeats", a.repeats},
               {"threads", 1}});
   if (sizes.size() > 1) {
     const nlohmann::json& first = sizes.front();
@@ -76,7 +79,8 @@ int run(const Args& a) {
         {"from_people", first["people"]},
         {"to_people", last["people"]},
         {"people_ratio", last["people"].get<double>() / first["people"].get<double>()},
-        {"cpu_ms_ratio", last["cpu_ms_per_step"].get<double>() / first["cpu_ms_per_step"].get<double>()}};
+        {"cpu_ms_ratio",
+         last["cpu_ms_per_step"].get<double>() / first["cpu_ms_per_step"].get<double>()}};
   }
   std::printf("%s\n", out.dump(2).c_str());
   return 0;
@@ -93,8 +97,12 @@ BenchRegistrar reg("crowd", [](CLI::App& app) -> std::function<int()> {
       ->delimiter(',')
       ->transform(IntRange(1, 100000))
       ->capture_default_str();
-  cmd->add_option("--steps", args->steps, "Timed steps per run")->transform(IntRange(1, 1000000))->capture_default_str();
-  cmd->add_option("--repeats", args->repeats, "Runs; the median is reported")->transform(IntRange(1, 1000))->capture_default_str();
+  cmd->add_option("--steps", args->steps, "Timed steps per run")
+      ->transform(IntRange(1, 1000000))
+      ->capture_default_str();
+  cmd->add_option("--repeats", args->repeats, "Runs; the median is reported")
+      ->transform(IntRange(1, 1000))
+      ->capture_default_str();
   return [args] { return run(*args); };
 });
 

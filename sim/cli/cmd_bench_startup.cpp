@@ -111,7 +111,8 @@ int run(const Args& a) {
       fs::temp_directory_path() / ("socnav-bench-startup-" + std::to_string(getpid()));
   fs::create_directories(tmp);
   if (access(kGnuTime, X_OK) != 0)
-    throw UsageError(std::string(kGnuTime) + " (GNU time, Debian package `time`) is needed to "
+    throw UsageError(std::string(kGnuTime) +
+                     " (GNU time, Debian package `time`) is needed to "
                      "measure peak memory: scripts/install-deps installs it");
   const std::string rss_file = (tmp / "rss").string();
 
@@ -119,9 +120,16 @@ int run(const Args& a) {
   // every class of no-model command; the target applies to these. "job": small real commands,
   // start plus their own work (a 1 s episode, a resumed sweep, a report that draws its plots).
   std::vector<Case> cases = {{"floor", {"/bin/true"}}, {"start", {socnav, "--version"}}};
-  for (std::vector<std::string> command :
-       {std::vector<std::string>{"run"}, {"sweep"}, {"scenarios", "validate"}, {"action", "parse"},
-        {"compare"}, {"report"}, {"regress"}, {"merge"}, {"bench", "crowd"}, {"bench", "plan"}}) {
+  for (std::vector<std::string> command : {std::vector<std::string>{"run"},
+                                           {"sweep"},
+                                           {"scenarios", "validate"},
+                                           {"action", "parse"},
+                                           {"compare"},
+                                           {"report"},
+                                           {"regress"},
+                                           {"merge"},
+                                           {"bench", "crowd"},
+                                           {"bench", "plan"}}) {
     command.insert(command.begin(), socnav);
     command.push_back("--help");
     cases.push_back({"start", command});
@@ -138,11 +146,12 @@ int run(const Args& a) {
                      {socnav, "run", a.scenario, "--policy", "goal-straight", "--max-time", "1",
                       "--out", (tmp / "run").string()}});
     // A fresh sweep each time would measure the episode; --resume finds it stored.
-    cases.push_back({"job", {socnav, "sweep", suite, "--max-time", "1", "--out", sweep_dir,
-                             "--resume"}});
-    cases.push_back({"job", {socnav, "report", sweep_dir, "--out", (tmp / "report.html").string()}});
-    cases.push_back({"job", {socnav, "bench", "crowd", "--people", "10", "--steps", "1",
-                             "--repeats", "1"}});
+    cases.push_back(
+        {"job", {socnav, "sweep", suite, "--max-time", "1", "--out", sweep_dir, "--resume"}});
+    cases.push_back(
+        {"job", {socnav, "report", sweep_dir, "--out", (tmp / "report.html").string()}});
+    cases.push_back(
+        {"job", {socnav, "bench", "crowd", "--people", "10", "--steps", "1", "--repeats", "1"}});
   } else {
     std::fprintf(stderr,
                  "socnav: warning: %s not found (run from the repository root, or "
@@ -152,8 +161,9 @@ int run(const Args& a) {
   if (!a.skip_model) {
     cases.push_back({"model", {socnav, "eval-model", "--help"}});  // hand-off + libtorch
     if (fs::is_regular_file(a.scenario))  // hand-off + OSMesa: the renderer lives there too
-      cases.push_back({"model", {socnav, "render", a.scenario, "--t", "0", "--out",
-                                 (tmp / "frame.png").string()}});
+      cases.push_back(
+          {"model",
+           {socnav, "render", a.scenario, "--t", "0", "--out", (tmp / "frame.png").string()}});
     if (fs::is_regular_file(model)) cases.push_back({"model", {model, "--version"}});  // directly
   }
 
@@ -211,7 +221,8 @@ BenchRegistrar reg("startup", [](CLI::App& app) -> std::function<int()> {
   cmd->add_option("--binary", args->binary,
                   "The socnav to measure (default: the one next to "
                   "this program), e.g. an older build to compare");
-  cmd->add_flag("--skip-model", args->skip_model, "Only the commands socnav runs itself (no hand-off)");
+  cmd->add_flag("--skip-model", args->skip_model,
+                "Only the commands socnav runs itself (no hand-off)");
   return [args] { return run(*args); };
 });
 

@@ -58,7 +58,8 @@ int run(const RunArgs& a) {
   eval::MetricValues metrics =
       eval::compute_metrics(result.log, sim::episode_info(scenario), a.metrics_profile);
 
-  auto summary = sim::with_timings(sim::episode_summary(scenario, options, result, metrics), result);
+  auto summary =
+      sim::with_timings(sim::episode_summary(scenario, options, result, metrics), result);
   summary["metrics_profile"] = a.metrics_profile;
   sim::write_file_atomic(a.out + "/episode.json", summary.dump(2) + "\n");
   sim::write_file_atomic(a.out + "/trajectory.csv", sim::trajectory_csv(result.log));
@@ -66,10 +67,9 @@ int run(const RunArgs& a) {
   // The one-line summary uses socnav's names whatever profile the file got.
   eval::MetricValues basic = eval::compute_basic_metrics(result.log, sim::episode_info(scenario));
   std::printf("%s  policy=%s  seed=%llu  outcome=%s  t=%.2fs  path=%.2fm  -> %s\n",
-              scenario.name.c_str(), result.policy.c_str(),
-              static_cast<unsigned long long>(a.seed), sim::to_string(result.log.outcome),
-              eval::metric(basic, "duration"), eval::metric(basic, "path_length"),
-              a.out.c_str());
+              scenario.name.c_str(), result.policy.c_str(), static_cast<unsigned long long>(a.seed),
+              sim::to_string(result.log.outcome), eval::metric(basic, "duration"),
+              eval::metric(basic, "path_length"), a.out.c_str());
   if (a.profile) {
     std::printf("%-10s %10s %8s %10s\n", "stage", "total_ms", "calls", "ms/call");
     for (const auto& [stage, ms] : result.profile.total_ms) {

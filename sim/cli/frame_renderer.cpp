@@ -4,10 +4,10 @@
 #include <cstdio>
 #include <filesystem>
 
+#include "common/rng.h"
 #include "render/ego_renderer.h"
 #include "render/image_io.h"
 #include "render/topdown.h"
-#include "common/rng.h"
 
 namespace socnav::cli {
 
@@ -48,21 +48,22 @@ class VideoAndFramesRecorder final : public EpisodeRecorder {
   std::unique_ptr<render::VideoWriter> video_;
 };
 
-void VideoAndFramesRecorder::attach(sim::RunOptions& run_options, const scenarios::Scenario& scenario) {
+void VideoAndFramesRecorder::attach(sim::RunOptions& run_options,
+                                    const scenarios::Scenario& scenario) {
   if (!active()) return;
   namespace fs = std::filesystem;
   if (!options_.frames_dir.empty()) fs::create_directories(options_.frames_dir);
   if (!options_.video_path.empty()) {
     fs::path parent = fs::path(options_.video_path).parent_path();
     if (!parent.empty()) fs::create_directories(parent);
-    const double fps = options_.physics_rate ? 1.0 / scenario.physics_dt : 1.0 / scenario.decision_period;
+    const double fps =
+        options_.physics_rate ? 1.0 / scenario.physics_dt : 1.0 / scenario.decision_period;
     video_ = std::make_unique<render::VideoWriter>(options_.video_path, fps);
   }
   const std::uint64_t seed = options_.noise_seed;
-  run_options.on_decision = [this, &scenario, seed](const sim::Snapshot& snapshot,
-                                                    const agents::Decision& decision,
-                                                    const agents::Trajectory& trajectory,
-                                                    const Image& frame) {
+  run_options.on_decision = [this, &scenario, seed](
+                                const sim::Snapshot& snapshot, const agents::Decision& decision,
+                                const agents::Trajectory& trajectory, const Image& frame) {
     DecisionOverlay overlay;
     overlay.t = snapshot.t;
     overlay.text = decision.text;
@@ -81,8 +82,8 @@ void VideoAndFramesRecorder::attach(sim::RunOptions& run_options, const scenario
 }
 
 void VideoAndFramesRecorder::add_video_frame(const Image& ego, const sim::Snapshot& snapshot,
-                                              const scenarios::Scenario& scenario,
-                                              const DecisionOverlay& overlay) {
+                                             const scenarios::Scenario& scenario,
+                                             const DecisionOverlay& overlay) {
   render::TopDownOptions td;
   td.size = ego.height;
   Image top = render::render_topdown(snapshot, scenario, {overlay.plan, overlay.text}, td);

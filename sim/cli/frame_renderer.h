@@ -19,8 +19,8 @@ namespace socnav::cli {
 class EpisodeRecorder {
  public:
   struct Options {
-    std::string video_path;   // empty: no video
-    std::string frames_dir;   // empty: no PNG frames; else DIR/decision_NNNN_tT.TT.png
+    std::string video_path;  // empty: no video
+    std::string frames_dir;  // empty: no PNG frames; else DIR/decision_NNNN_tT.TT.png
     bool physics_rate = false;
     std::uint64_t noise_seed = 0;
   };

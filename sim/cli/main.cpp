@@ -4,9 +4,9 @@
 #include <iostream>
 
 #include "agents/policies/policy.h"
+#include "common/input_error.h"
 #include "sim/cli/command.h"
 #include "sim/cli/model_handoff.h"
-#include "common/input_error.h"
 
 namespace socnav::cli {
 
@@ -43,10 +43,12 @@ int main(int argc, char** argv) {
     auto subs = app.get_subcommands({});
     if (subs.size() > before) runners.emplace_back(subs.back(), std::move(run));
   }
-  // Listed in --help; never run here (handed off above).
+  // Listed in --help (`socnav COMMAND --help` shows the real one); never run here (handed off
+  // above).
   if (!has_model)
     for (const auto& name : cli::model_commands())
-      app.add_subcommand(name, "(needs the model: runs in socnav-model)")->allow_extras();
+      app.add_subcommand(name, "(runs in socnav-model, which has the model and the renderer)")
+          ->allow_extras();
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -21,8 +21,8 @@ std::vector<char*>& saved_argv() {
 }  // namespace
 
 const std::vector<std::string>& model_commands() {
-  static const std::vector<std::string> kModelCommands = {"ask",   "dataset", "eval-model",
-                                                          "render", "serve",  "train"};
+  static const std::vector<std::string> kModelCommands = {"ask",    "dataset", "eval-model",
+                                                          "render", "serve",   "train"};
   return kModelCommands;
 }
 
@@ -55,8 +55,9 @@ void hand_off_to_model() {
   std::fflush(nullptr);  // nothing buffered may be lost or printed twice
   execv(path.c_str(), argv.data());
   // Only returns on failure.
-  throw std::runtime_error("this command needs the model or the renderer, which run in " + path + ": " +
-                           std::strerror(errno) + " (build or install the socnav-model target)");
+  throw std::runtime_error("this command needs the model or the renderer, which run in " + path +
+                           ": " + std::strerror(errno) +
+                           " (build or install the socnav-model target)");
 }
 
 void hand_off_if_model_policy(const std::vector<std::string>& policies) {

@@ -43,7 +43,8 @@ int shell(const std::string& command, std::string* output) {
 TEST(ModelHandoff, SocnavLinksNeitherTorchNorTheRenderer) {
   std::string libs;
   ASSERT_EQ(shell("ldd " + kBin + "/socnav", &libs), 0) << libs;
-  for (const char* unwanted : {"libtorch", "libc10", "libopencv", "libOSMesa", "libLLVM", "libgdal"})
+  for (const char* unwanted :
+       {"libtorch", "libc10", "libopencv", "libOSMesa", "libLLVM", "libgdal"})
     EXPECT_EQ(libs.find(unwanted), std::string::npos) << unwanted << " in\n" << libs;
   std::string model_libs;
   ASSERT_EQ(shell("ldd " + kBin + "/socnav-model", &model_libs), 0) << model_libs;
@@ -54,8 +55,8 @@ TEST(ModelHandoff, SocnavLinksNeitherTorchNorTheRenderer) {
 // The hand-off decides by name (agents::is_camera_policy) before any policy exists; the
 // policies themselves say needs_image(). The two must agree for every built-in policy.
 TEST(ModelHandoff, CameraPoliciesByNameAreThoseThatNeedImages) {
-  const scenarios::Scenario scenario =
-      scenarios::load_scenario(std::string(SOCNAV_SOURCE_DIR) + "/scenarios/canonical/frontal_approach.yaml");
+  const scenarios::Scenario scenario = scenarios::load_scenario(
+      std::string(SOCNAV_SOURCE_DIR) + "/scenarios/canonical/frontal_approach.yaml");
   agents::PolicyOptions options;
   options.model.endpoint = "http://127.0.0.1:9/v1/chat/completions";  // never contacted here
   for (const auto& name : agents::policy_names()) {
@@ -67,9 +68,11 @@ TEST(ModelHandoff, CameraPoliciesByNameAreThoseThatNeedImages) {
 }
 
 TEST(ModelHandoff, CommandsThatDrawRunInSocnavModel) {
-  const fs::path dir = fs::temp_directory_path() / ("socnav_handoff_draw_" + std::to_string(getpid()));
+  const fs::path dir =
+      fs::temp_directory_path() / ("socnav_handoff_draw_" + std::to_string(getpid()));
   fs::create_directories(dir);
-  const std::string scenario = std::string(SOCNAV_SOURCE_DIR) + "/scenarios/canonical/frontal_approach.yaml";
+  const std::string scenario =
+      std::string(SOCNAV_SOURCE_DIR) + "/scenarios/canonical/frontal_approach.yaml";
   std::string out;
   std::vector<std::string> frames;
   for (const char* bin : {"socnav", "socnav-model"}) {
@@ -82,8 +85,13 @@ TEST(ModelHandoff, CommandsThatDrawRunInSocnavModel) {
   }
   EXPECT_EQ(frames[0], frames[1]);
   // A run that records frames, with a policy that needs none, is handed off too.
-  ASSERT_EQ(shell(kBin + "/socnav run " + scenario + " --policy goal-straight --max-time 0.5 --frames"
-                  " --out " + (dir / "run").string(), &out), 0) << out;
+  ASSERT_EQ(shell(kBin + "/socnav run " + scenario +
+                      " --policy goal-straight --max-time 0.5 --frames"
+                      " --out " +
+                      (dir / "run").string(),
+                  &out),
+            0)
+      << out;
   EXPECT_FALSE(fs::is_empty(dir / "run" / "frames"));
   fs::remove_all(dir);
 }
