@@ -19,6 +19,28 @@ struct Token {
 };
 using Clause = std::vector<Token>;
 
+// The speed word c[i] names, or kNone. Adjectives such as "low" count only before a speed noun
+// ("low speed", not "low wall"). The speed finder and the end of a yield/follow target both use
+// it, so a target never swallows a word that would read as a speed in the canonical sentence.
+Speed speed_word(const Clause& c, size_t i) {
+  const std::string& w = c[i].raw;
+  const std::string next = i + 1 < c.size() ? c[i + 1].raw : "";
+  Speed s = Speed::kNone;
+  if (w == "slow" || w == "slowly" || w == "cautiously" || w == "carefully" || w == "low" ||
+      w == "caution" || w == "cautious" || w == "careful")
+    s = Speed::kSlow;
+  else if (w == "moderate" || w == "moderately" || w == "medium" || w == "steady" ||
+           w == "average" || w == "normal" || w == "regular" || w == "usual")
+    s = Speed::kModerate;
+  else if (w == "fast" || w == "quickly" || w == "quick" || w == "rapidly" || w == "briskly" ||
+           w == "swiftly" || w == "high" || w == "full")
+    s = Speed::kFast;
+  const bool needs_noun = w == "low" || w == "high" || w == "full" || w == "normal" ||
+                          w == "regular" || w == "usual" || w == "average" || w == "quick";
+  const bool noun = next == "speed" || next == "pace" || next == "rate" || next == "velocity";
+  return needs_noun && !noun ? Speed::kNone : s;
+}
+
 const std::set<std::string>& known_verbs() {
   static const std::set<std::string> kVerbs = {
       "turn",     "stop",   "move",      "continue",   "slow",    "yield",   "follow",
@@ -455,24 +477,8 @@ std::vector<SpeedHit> find_speeds(const std::vector<Clause>& clauses,
             static_cast<int>(i) < m.end)
           inside = true;
       if (inside) continue;
-      const std::string& w = c[i].raw;
-      const std::string next = i + 1 < c.size() ? c[i + 1].raw : "";
-      Speed s = Speed::kNone;
-      if (w == "slow" || w == "slowly" || w == "cautiously" || w == "carefully" || w == "low" ||
-          w == "caution" || w == "cautious" || w == "careful")
-        s = Speed::kSlow;
-      else if (w == "moderate" || w == "moderately" || w == "medium" || w == "steady" ||
-               w == "average" || w == "normal" || w == "regular" || w == "usual")
-        s = Speed::kModerate;
-      else if (w == "fast" || w == "quickly" || w == "quick" || w == "rapidly" || w == "briskly" ||
-               w == "swiftly" || w == "high" || w == "full")
-        s = Speed::kFast;
+      const Speed s = speed_word(c, i);
       if (s == Speed::kNone) continue;
-      // Adjectives that only count next to a speed noun ("low speed", not "low wall").
-      bool needs_noun = w == "low" || w == "high" || w == "full" || w == "normal" ||
-                        w == "regular" || w == "usual" || w == "average" || w == "quick";
-      bool noun = next == "speed" || next == "pace" || next == "rate" || next == "velocity";
-      if (needs_noun && !noun) continue;
       if (i >= 1 && (is_negator_word(c[i - 1].raw) ||
                      (i >= 2 && is_negator_word(c[i - 2].raw) && c[i - 1].raw == "too")))
         continue;  // "not too fast": no speed word
@@ -528,11 +534,13 @@ std::string extract_target(const Clause& c, const Match& m) {
   if (b < 0) {
     b = m.end;
     e = static_cast<int>(c.size());
+    // Up to a speed word or a verb the parser knows (it would read as another maneuver when
+    // the canonical sentence is parsed again).
     for (int i = b; i < e; ++i) {
       const std::string& w = c[i].raw;
-      bool speedword = w == "slow" || w == "moderate" || w == "fast" || w == "slowly" ||
-                       w == "quickly" || w == "medium";
-      if (speedword || w == "at" || w == "with" || w == "until" || w == "closely") {
+      if (speed_word(c, static_cast<size_t>(i)) != Speed::kNone ||
+          known_verbs().count(c[i].stem) || w == "at" || w == "with" || w == "until" ||
+          w == "closely") {
         e = i;
         break;
       }
