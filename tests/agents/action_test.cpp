@@ -170,6 +170,25 @@ TEST(ActionParse, FormatParseRoundTripIsExact) {
   }
 }
 
+// A target ends where a speed word or a maneuver verb begins, so the canonical sentence of what
+// was parsed parses back to the same action (fuzz_action found "steady" inside a target, which
+// the second parse read as the speed).
+TEST(ActionParse, TargetsStopAtSpeedWordsAndVerbs) {
+  ParseResult r = parse_action("Follow the woman steady then go down slowly.");
+  ASSERT_TRUE(r.ok);
+  EXPECT_EQ(r.action.target, "the woman");
+  // Before the fix: target "the man steady", canonical "... follow the man steady at a slow
+  // speed.", which parses as moderate.
+  for (const char* text : {"Slowly follow the man steady.",
+                           "Yield to the group of people walking ahead at a slow speed."}) {
+    ParseResult first = parse_action(text);
+    ASSERT_TRUE(first.ok) << text;
+    ParseResult again = parse_action(format_action(first.action));
+    ASSERT_TRUE(again.ok) << format_action(first.action);
+    EXPECT_EQ(again.action, first.action) << text << " -> " << format_action(first.action);
+  }
+}
+
 TEST(ActionParse, MatchIgnoresTarget) {
   Action a{Maneuver::kFollow, Speed::kSlow, "the person on the left"};
   Action b{Maneuver::kFollow, Speed::kSlow, ""};
