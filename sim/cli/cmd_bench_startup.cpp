@@ -107,13 +107,13 @@ int run(const Args& a) {
   const fs::path dir = fs::path(model_executable_path()).parent_path();
   const std::string socnav = a.binary.empty() ? (dir / "socnav").string() : a.binary;
   const std::string model = (fs::path(socnav).parent_path() / "socnav-model").string();
-  const fs::path tmp =
-      fs::temp_directory_path() / ("socnav-bench-startup-" + std::to_string(getpid()));
-  fs::create_directories(tmp);
   if (access(kGnuTime, X_OK) != 0)
     throw UsageError(std::string(kGnuTime) +
                      " (GNU time, Debian package `time`) is needed to "
                      "measure peak memory: scripts/install-deps installs it");
+  const fs::path tmp =
+      fs::temp_directory_path() / ("socnav-bench-startup-" + std::to_string(getpid()));
+  fs::create_directories(tmp);
   const std::string rss_file = (tmp / "rss").string();
 
   // "start": the program up to where a command would begin its work (--version, --help), for
