@@ -1,6 +1,8 @@
 // socnav bench: the parent of every benchmark subcommand (crowd, render, plan, model, ...).
 #include "sim/cli/bench.h"
 
+#include "agents/policies/policy.h"
+
 namespace socnav::cli {
 
 std::vector<CommandEntry>& bench_registry() {
@@ -20,6 +22,11 @@ CommandRegistrar reg("bench", [](CLI::App& app) -> std::function<int()> {
     auto subs = bench->get_subcommands({});
     if (subs.size() > before) runners->emplace_back(subs.back(), std::move(run));
   }
+  // Listed in socnav's help too; main() hands them to socnav-model before parsing.
+  if (!agents::model_policies_linked())
+    for (const char* name : {"model", "render"})
+      bench->add_subcommand(name, "(runs in socnav-model, which has the model and the renderer)")
+          ->allow_extras();
   return [runners] {
     for (auto& [sub, run] : *runners)
       if (sub->parsed()) return run();

@@ -103,6 +103,8 @@ TEST(ModelHandoff, ModelCommandsAndModelPoliciesRunInSocnavModel) {
   EXPECT_EQ(shell(kBin + "/socnav bench model --help", &out), 0) << out;
   EXPECT_EQ(shell(kBin + "/socnav --help", &out), 0) << out;
   EXPECT_NE(out.find("eval-model"), std::string::npos) << "model commands listed:\n" << out;
+  EXPECT_EQ(shell(kBin + "/socnav bench --help", &out), 0) << out;
+  EXPECT_NE(out.find("render"), std::string::npos) << "bench render listed:\n" << out;
 
   const fs::path dir = fs::temp_directory_path() / ("socnav_handoff_" + std::to_string(getpid()));
   fs::create_directories(dir);
