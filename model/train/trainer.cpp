@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -334,6 +335,21 @@ void trim_csv(const fs::path& csv, long step) {
   write_text(csv, kept);
 }
 
+// Sum and count of the losses loss.csv logged for `epoch` (columns step,epoch,loss,...).
+void logged_epoch_loss(const fs::path& csv, long epoch, double* sum, long* count) {
+  std::ifstream in(csv);
+  std::string line;
+  std::getline(in, line);  // header
+  while (std::getline(in, line)) {
+    const size_t a = line.find(','), b = a == std::string::npos ? a : line.find(',', a + 1);
+    if (b == std::string::npos) continue;
+    const long e = std::strtol(line.c_str() + a + 1, nullptr, 10);
+    if (e != epoch) continue;
+    *sum += std::strtod(line.c_str() + b + 1, nullptr);
+    ++*count;
+  }
+}
+
 LoopResult run_loop(Loop& loop, AdamW& opt, const RunOptions& options, bool restart) {
   const long batch = loop.optim.batch_size;
   const long per_epoch = (loop.examples + batch - 1) / batch;
@@ -362,6 +378,9 @@ LoopResult run_loop(Loop& loop, AdamW& opt, const RunOptions& options, bool rest
   const auto t0 = Clock::now();
   double epoch_loss = 0;
   long epoch_steps = 0;
+  // Resumed inside (or at the end of) an epoch: its logged steps count toward its mean loss, so
+  // a stage resumed after its last step still reports one.
+  if (start > 0) logged_epoch_loss(csv, (start - 1) / per_epoch, &epoch_loss, &epoch_steps);
   LoopResult result;
   for (long s = start; s < total; ++s) {
     if (options.stop_after > 0 && s - start >= options.stop_after) {

@@ -121,6 +121,16 @@ TEST(SmokeTraining, EveryStageRunsAndTheModelAnswers) {
   EXPECT_TRUE(std::isfinite(s.final_loss));
   // A finished stage is not retrained.
   EXPECT_TRUE(train_sft(c, quiet()).skipped);
+  // Killed after its last step was saved but before done.json: the resumed stage runs no step
+  // and still reports the last epoch's mean loss, from loss.csv (6 decimals).
+  {
+    fs::remove(out / "sft-projector" / "done.json");
+    StageResult resumed = train_sft(c, quiet());
+    EXPECT_FALSE(resumed.skipped);
+    EXPECT_EQ(resumed.steps, 3);
+    EXPECT_NEAR(resumed.final_loss, s.final_loss, 1e-5);
+    EXPECT_EQ(csv_rows(out / "sft-projector" / "loss.csv"), 3);
+  }
   // A stage resumed after its last logged epoch records no final loss (null): still skipped.
   {
     const fs::path done = out / "foundation" / "done.json";
