@@ -547,9 +547,11 @@ std::string extract_target(const Clause& c, const Match& m) {
     }
   }
   while (b < e && (c[b].raw == "to" || c[b].raw == "for")) ++b;
-  while (e > b && (c[e - 1].raw == "to" || c[e - 1].raw == "first" || c[e - 1].raw == "a" ||
-                   c[e - 1].raw == "now"))
-    --e;
+  // Words a cut before a verb leaves dangling ("the man then [turn]", "the woman in the [back]").
+  static const std::set<std::string> kDangling = {"to",  "first", "a",   "now", "the", "in",
+                                                  "on",  "of",    "and", "then", "who", "that",
+                                                  "is",  "are",   "was"};
+  while (e > b && kDangling.count(c[e - 1].raw)) --e;
   std::string target = join(c, b, e);
   static const std::set<std::string> kAny = {"the person", "person", "them", "him", "her",
                                              "the human", "the pedestrian", "the other person",

@@ -177,6 +177,8 @@ TEST(ActionParse, TargetsStopAtSpeedWordsAndVerbs) {
   ParseResult r = parse_action("Follow the woman steady then go down slowly.");
   ASSERT_TRUE(r.ok);
   EXPECT_EQ(r.action.target, "the woman");
+  EXPECT_EQ(parse_action("Follow the man then turn left.").action.target, "the man");
+  EXPECT_EQ(parse_action("Follow the woman in the back slowly.").action.target, "the woman");
   // Before the fix: target "the man steady", canonical "... follow the man steady at a slow
   // speed.", which parses as moderate.
   for (const char* text : {"Slowly follow the man steady.",
