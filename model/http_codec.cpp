@@ -123,10 +123,7 @@ std::string base64_decode(const std::string& text) {
 }
 
 std::string encode_png(const Image& image) {
-  if (image.width <= 0 || image.height <= 0 ||
-      image.rgb.size() != static_cast<size_t>(image.width) * image.height * 3)
-    throw std::invalid_argument("encode_png: empty or inconsistent image");
-  const std::vector<unsigned char> bytes = train::encode_png(image);
+  const std::vector<unsigned char> bytes = train::encode_png(image);  // checks the size
   return std::string(bytes.begin(), bytes.end());
 }
 

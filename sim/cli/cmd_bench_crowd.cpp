@@ -29,12 +29,6 @@ double thread_cpu_s() {
   return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
 
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  const size_t m = v.size();
-  return m % 2 ? v[m / 2] : 0.5 * (v[m / 2 - 1] + v[m / 2]);
-}
-
 // Median ms per step of `people` people over `a.steps` steps, a.repeats fresh scenes.
 nlohmann::json time_people(const Args& a, int people) {
   std::vector<double> runs, cpu_runs;

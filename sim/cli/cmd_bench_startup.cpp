@@ -83,12 +83,6 @@ Sample run_once(const std::vector<std::string>& argv, const std::string& rss_fil
   return s;
 }
 
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  const size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
-
 nlohmann::json worst_json(const std::map<std::string, std::pair<double, double>>& worst) {
   nlohmann::json out = nlohmann::json::object();
   for (const auto& [klass, value] : worst)

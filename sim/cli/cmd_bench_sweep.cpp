@@ -23,12 +23,6 @@ struct BenchSweepArgs {
   std::string dir = "";
 };
 
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  size_t n = v.size();
-  return n == 0 ? 0 : (n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]));
-}
-
 int run(const BenchSweepArgs& a) {
   namespace fs = std::filesystem;
   fs::path dir = a.dir.empty() ? fs::temp_directory_path() / "socnav_bench_sweep" : fs::path(a.dir);
