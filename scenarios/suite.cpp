@@ -148,6 +148,7 @@ Suite load_suite(const std::string& path) {
     }
     for (size_t vi = 0; vi < variations.size(); ++vi) {
       const auto& variation = variations[vi];
+      const auto shared_overrides = std::make_shared<const Value>(variation.overrides);
       // Two variations with one label (a value listed twice on an axis) would share keys.
       auto [seen, new_label] = variation_of_label.emplace(variation.label, vi);
       if (!new_label) {
@@ -178,7 +179,7 @@ Suite load_suite(const std::string& path) {
           e.scenario_file = file;
           e.scenario_name = s.name;
           e.variation = variation.label;
-          e.overrides = variation.overrides;
+          e.overrides = shared_overrides;
           e.seed = seed;
           e.policy = policy;
           suite.episodes.push_back(std::move(e));
@@ -207,17 +208,22 @@ std::string first_duplicate_key(const Suite& suite) {
   return "";
 }
 
+const Value& EpisodeSpec::override_values() const {
+  static const Value kNone;
+  return overrides ? *overrides : kNone;
+}
+
 Scenario materialise(const EpisodeSpec& episode) {
   Scenario s = load_scenario(episode.scenario_file);
-  if (episode.overrides.is_map() && !episode.overrides.map.empty()) {
-    s = scenario_from_value(apply_overrides(s.resolved, episode.overrides));
-  }
+  const Value& overrides = episode.override_values();
+  if (overrides.is_map() && !overrides.map.empty())
+    s = scenario_from_value(apply_overrides(s.resolved, overrides));
   return s;
 }
 
 std::string config_hash(const EpisodeSpec& episode, const Scenario& scenario) {
-  std::string text = to_yaml(scenario.resolved) + "\n" + to_yaml(episode.overrides) + "\n" +
-                     std::to_string(episode.seed) + "\n" + episode.policy;
+  std::string text = to_yaml(scenario.resolved) + "\n" + to_yaml(episode.override_values()) +
+                     "\n" + std::to_string(episode.seed) + "\n" + episode.policy;
   std::uint64_t h = 1469598103934665603ULL;
   for (unsigned char c : text) h = (h ^ c) * 1099511628211ULL;
   char buf[17];

@@ -3,6 +3,7 @@
 // flat, ordered list of EpisodeSpecs; the order and every field are deterministic, so shards,
 // resumes and thread counts all see the same list.
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -23,7 +24,11 @@ struct EpisodeSpec {
   std::string scenario_file;   // path as resolved from the suite file
   std::string scenario_name;
   std::string variation;       // "" or a label such as "crowd_density=0.4,speed=1.2"
-  Value overrides;             // map key path -> value, applied by path (scenarios/vary.h)
+  // map key path -> value, applied by path (scenarios/vary.h); null = none. Shared by the
+  // episodes of one variation (its policies x seeds), so a suite of 100,000 variations x 10
+  // seeds holds each variation's values once.
+  std::shared_ptr<const Value> overrides;
+  const Value& override_values() const;  // *overrides, or a null Value
   std::uint64_t seed = 0;
   std::string policy;
   // scenario|variation|seed|policy: unique within a suite, because load_suite refuses what

@@ -14,116 +14,10 @@
 
 #include "common/outside_file.h"
 #include "common/utf8.h"
+#include "common/yaml_limits.h"
 
 namespace socnav::scenarios {
 namespace {
-
-SourceLocation location_of(const std::string& file, const YAML::Mark& m) {
-  return {file, m.line + 1, m.column + 1};
-}
-
-// The text must be UTF-8 (JSON outputs and messages carry it) without the control characters
-// YAML forbids (tab, LF and CR are allowed).
-void check_text(const std::string& text, const std::string& file) {
-  size_t bad = utf8_invalid_offset(text);
-  if (bad != std::string::npos) {
-    char buf[64];
-    std::snprintf(buf, sizeof buf, "invalid UTF-8 (byte 0x%02X): YAML files must be UTF-8",
-                  static_cast<unsigned char>(text[bad]));
-    throw InputError(json_error_location(file, text, bad + 1), buf);
-  }
-  for (size_t i = 0; i < text.size(); ++i) {
-    unsigned char c = static_cast<unsigned char>(text[i]);
-    if ((c < 0x20 && c != '\t' && c != '\n' && c != '\r') || c == 0x7F) {
-      char buf[64];
-      std::snprintf(buf, sizeof buf, "control character 0x%02X is not allowed in YAML", c);
-      throw InputError(json_error_location(file, text, i + 1), buf);
-    }
-  }
-}
-
-// A pass over the parser's event stream before any tree is built: nesting depth, and the node
-// count and scalar bytes once every alias is expanded (an alias costs the size of what it
-// names), so a "billion laughs" file is refused at the alias that crosses a limit, in linear
-// time.
-class LimitCheck : public YAML::EventHandler {
- public:
-  explicit LimitCheck(const std::string& file) : file_(file) {}
-
-  void OnDocumentStart(const YAML::Mark&) override {}
-  void OnDocumentEnd() override {}
-  void OnNull(const YAML::Mark& mark, YAML::anchor_t anchor) override { leaf(mark, anchor, 0); }
-  void OnScalar(const YAML::Mark& mark, const std::string&, YAML::anchor_t anchor,
-                const std::string& value) override {
-    leaf(mark, anchor, static_cast<long long>(value.size()));
-  }
-  void OnAlias(const YAML::Mark& mark, YAML::anchor_t anchor) override {
-    for (const auto& f : open_)
-      if (f.anchor == anchor && anchor != YAML::NullAnchor)
-        fail(mark, "alias refers to a node that contains it (a cycle)");
-    auto it = sizes_.find(anchor);
-    add(mark, it == sizes_.end() ? Size{1, 0} : it->second);
-  }
-  void OnSequenceStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t anchor,
-                       YAML::EmitterStyle::value) override {
-    start(mark, anchor);
-  }
-  void OnSequenceEnd() override { end(); }
-  void OnMapStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t anchor,
-                  YAML::EmitterStyle::value) override {
-    start(mark, anchor);
-  }
-  void OnMapEnd() override { end(); }
-
- private:
-  struct Size {
-    long long nodes = 0;
-    long long bytes = 0;  // scalar text
-  };
-  struct Open {
-    YAML::anchor_t anchor;
-    Size before;  // total_ before this collection
-  };
-
-  [[noreturn]] void fail(const YAML::Mark& mark, const std::string& message) const {
-    throw InputError(location_of(file_, mark), message);
-  }
-  void add(const YAML::Mark& mark, Size n) {
-    total_.nodes += n.nodes;
-    total_.bytes += n.bytes;
-    if (total_.nodes > kMaxYamlNodes) {
-      fail(mark, "more than " + std::to_string(kMaxYamlNodes) +
-                     " YAML nodes once aliases are expanded (an alias bomb?)");
-    }
-    if (total_.bytes > kMaxYamlExpandedBytes) {
-      fail(mark, "more than " + std::to_string(kMaxYamlExpandedBytes) +
-                     " bytes of YAML text once aliases are expanded (an alias bomb?)");
-    }
-  }
-  void leaf(const YAML::Mark& mark, YAML::anchor_t anchor, long long bytes) {
-    add(mark, {1, bytes});
-    if (anchor != YAML::NullAnchor) sizes_[anchor] = {1, bytes};
-  }
-  void start(const YAML::Mark& mark, YAML::anchor_t anchor) {
-    if (static_cast<int>(open_.size()) >= kMaxYamlDepth) {
-      fail(mark, "YAML nested deeper than " + std::to_string(kMaxYamlDepth) + " levels");
-    }
-    open_.push_back({anchor, total_});
-    add(mark, {1, 0});
-  }
-  void end() {
-    Open f = open_.back();
-    open_.pop_back();
-    if (f.anchor != YAML::NullAnchor) {
-      sizes_[f.anchor] = {total_.nodes - f.before.nodes, total_.bytes - f.before.bytes};
-    }
-  }
-
-  const std::string& file_;
-  std::vector<Open> open_;
-  std::unordered_map<YAML::anchor_t, Size> sizes_;
-  Size total_;
-};
 
 // Key paths ("crowd.people[2].speed") are stored on every node: bound their total too, as a long
 // key deep in a document is repeated on every node below it.
@@ -137,13 +31,13 @@ Value convert(const YAML::Node& node, ConvertBudget& budget, const std::string& 
   const std::string& file = budget.file;
   budget.path_bytes += static_cast<long long>(path.size());
   if (budget.path_bytes > kMaxYamlExpandedBytes) {
-    throw InputError(node.Mark().line >= 0 ? location_of(file, node.Mark()) : fallback,
+    throw InputError(node.Mark().line >= 0 ? yaml_location(file, node.Mark()) : fallback,
                      "YAML too large once expanded (key paths over " +
                          std::to_string(kMaxYamlExpandedBytes) + " bytes)");
   }
   Value v;
   // Empty documents and empty values have no mark of their own: use the enclosing one.
-  v.where = node.Mark().line >= 0 ? location_of(file, node.Mark()) : fallback;
+  v.where = node.Mark().line >= 0 ? yaml_location(file, node.Mark()) : fallback;
   v.path = path;
   switch (node.Type()) {
     case YAML::NodeType::Scalar:
@@ -164,16 +58,16 @@ Value convert(const YAML::Node& node, ConvertBudget& budget, const std::string& 
       std::unordered_set<std::string> seen;
       for (const auto& kv : node) {
         if (!kv.first.IsScalar()) {
-          throw InputError(location_of(file, kv.first.Mark()), "map keys must be plain words");
+          throw InputError(yaml_location(file, kv.first.Mark()), "map keys must be plain words");
         }
         std::string key = kv.first.Scalar();
         if (!is_valid_utf8(key)) {
-          throw InputError(location_of(file, kv.first.Mark()), "invalid UTF-8 in a key");
+          throw InputError(yaml_location(file, kv.first.Mark()), "invalid UTF-8 in a key");
         }
         if (!seen.insert(key).second) {
-          throw InputError(location_of(file, kv.first.Mark()), "duplicate key '" + key + "'");
+          throw InputError(yaml_location(file, kv.first.Mark()), "duplicate key '" + key + "'");
         }
-        SourceLocation key_at = location_of(file, kv.first.Mark());
+        SourceLocation key_at = yaml_location(file, kv.first.Mark());
         v.map.emplace_back(key,
                            convert(kv.second, budget, path.empty() ? key : path + "." + key, key_at));
         // An empty value's mark is wherever the parser stopped (the next line, or past the end):
@@ -376,26 +270,15 @@ void Value::check_keys(const std::vector<std::string>& allowed) const {
 }
 
 Value parse_yaml(const std::string& text, const std::string& file_name) {
-  if (text.size() > kMaxYamlBytes) {
-    throw InputError({file_name, 0, 0}, "YAML text of " + std::to_string(text.size()) +
-                                            " bytes, more than the " +
-                                            std::to_string(kMaxYamlBytes) + " accepted");
-  }
-  check_text(text, file_name);
   YAML::Node root;
   try {
-    {
-      std::istringstream in(text);
-      YAML::Parser parser(in);
-      LimitCheck limits(file_name);
-      parser.HandleNextDocument(limits);
-    }
+    check_yaml_limits(text, file_name);
     root = YAML::Load(text);
   } catch (const YAML::DeepRecursion& e) {
-    throw InputError(location_of(file_name, e.mark),
+    throw InputError(yaml_location(file_name, e.mark),
                      "YAML nested deeper than " + std::to_string(kMaxYamlDepth) + " levels");
   } catch (const YAML::Exception& e) {
-    SourceLocation at = e.mark.line >= 0 ? location_of(file_name, e.mark)
+    SourceLocation at = e.mark.line >= 0 ? yaml_location(file_name, e.mark)
                                          : SourceLocation{file_name, 1, 1};
     throw InputError(at, "malformed YAML: " + e.msg);
   }

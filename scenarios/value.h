@@ -9,15 +9,12 @@
 #include <vector>
 
 #include "common/input_error.h"
+#include "common/yaml_limits.h"
 #include "sim/core/types.h"
 
 namespace socnav::scenarios {
 
-// Limits on what one YAML document may be, so a small hostile file cannot eat memory or time.
-inline constexpr std::uintmax_t kMaxYamlBytes = std::uintmax_t{16} << 20;  // per file
-inline constexpr int kMaxYamlDepth = 64;          // nested maps/lists
-inline constexpr long long kMaxYamlNodes = 250000;  // nodes once aliases are expanded
-inline constexpr long long kMaxYamlExpandedBytes = 64LL << 20;  // scalar text, aliases expanded
+// The YAML limits (kMaxYamlBytes, kMaxYamlDepth, ...) are common/yaml_limits.h's.
 // m, the bound on every coordinate and point component (as_point, as_points).
 inline constexpr double kMaxCoordinate = 1e6;
 

@@ -315,10 +315,12 @@ std::vector<Variation> expand_vary(const Value& scenario_vary, const Value& suit
   // Checked as it grows: a product of many axes could wrap size_t and pass a final check.
   for (const Axis* a : grid) {
     grid_points *= a->spec->list.size();
-    if (grid_points > 1000000) break;
+    if (grid_points > kMaxVariations) break;
   }
-  if (grid_points > 1000000 || grid_points * static_cast<size_t>(samples) > 1000000) {
-    (suite.where ? suite.where : own.where)->fail("vary: more than 1,000,000 variations");
+  if (grid_points > kMaxVariations || grid_points * static_cast<size_t>(samples) > kMaxVariations) {
+    (suite.where ? suite.where : own.where)
+        ->fail("more than " + std::to_string(kMaxVariations) +
+               " variations (split the grid into several suites)");
   }
   std::vector<std::vector<Value>> drawn(random.size());
   for (size_t r = 0; r < random.size(); ++r) {

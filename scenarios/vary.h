@@ -16,12 +16,18 @@
 // {normal: [mean, sd], clip: [lo, hi]} (clip optional), {choice: [a, b, ...]}.
 // Order: grid axes in file order, the last one varying fastest, then the sample index.
 // Random values are written with 6 significant digits, so the label is the exact value used.
+#include <cstddef>
 #include <string>
 #include <vector>
 
 #include "scenarios/value.h"
 
 namespace socnav::scenarios {
+
+// Most variations one vary: expansion may give. Each is validated as a whole scenario before
+// anything runs (about 40 us), so this bounds `validate` and `sweep` start-up at a few seconds
+// and a few hundred MB; 1,000,000 took 43 s and 2 GB. Bigger studies: split the grid.
+inline constexpr size_t kMaxVariations = 100000;
 
 struct Variation {
   std::string label;  // "robot.max_speed=0.5,crowd.model=orca"; "" for the base scenario

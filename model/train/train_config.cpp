@@ -8,6 +8,7 @@
 
 #include "common/input_error.h"
 #include "common/outside_file.h"
+#include "common/yaml_limits.h"
 
 namespace socnav::model::train {
 namespace {
@@ -126,9 +127,11 @@ constexpr std::uintmax_t kMaxTrainConfigBytes = 1 << 20;
 TrainConfig parse_train_config(const std::string& yaml, const std::string& name) {
   YAML::Node doc;
   try {
+    check_yaml_limits(yaml, name);  // UTF-8, depth and aliases bounded before any tree is built
     doc = YAML::Load(yaml);
-  } catch (const YAML::Exception& e) {  // parse errors, and nesting too deep to parse
-    throw InputError({name, e.mark.line + 1, e.mark.column + 1}, "malformed YAML: " + e.msg);
+  } catch (const YAML::Exception& e) {  // parse errors
+    throw InputError(e.mark.line >= 0 ? yaml_location(name, e.mark) : SourceLocation{name, 1, 1},
+                     "malformed YAML: " + e.msg);
   }
   const Node root{doc, "", &name};
   if (!doc.IsMap()) throw InputError({name, 1, 1}, "expected a training config (a YAML map)");

@@ -204,7 +204,7 @@ ExportSummary export_dataset(const scenarios::Suite& suite, const ExportOptions&
       if (dagger)
         teacher = agents::make_policy(
             summary.teacher,
-            scenario.policy.name == summary.teacher ? scenario.policy : scenarios::PolicySpec{summary.teacher, {}},
+            scenario.policy.name == summary.teacher ? scenario.policy : scenarios::PolicySpec{summary.teacher, {}, {}},
             scenario, agents::PolicyOptions{});
       long decision = 0, taken = 0;
       std::optional<agents::RouteField> route;  // built at the first frame that needs words

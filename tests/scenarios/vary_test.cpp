@@ -241,6 +241,37 @@ TEST_F(SuiteFiles, ExpandsScenarioAndSuiteVaryInOrder) {
             config_hash(suite.episodes[2], materialise(suite.episodes[2])));
 }
 
+// The episodes of one variation (its seeds and policies) share one copy of its overrides, so a
+// suite of many variations x many seeds does not copy each variation per episode.
+TEST_F(SuiteFiles, EpisodesOfOneVariationShareItsOverrides) {
+  write("s.yaml",
+        "format: socnav/suite@1\nname: s\nscenarios: [b.yaml]\nseeds: 3\n"
+        "policies: [goal-straight, stop]\nvary:\n  robot.max_speed: [0.5, 1.5]\n");
+  Suite suite = load_suite((dir_ / "s.yaml").string());
+  ASSERT_EQ(suite.episodes.size(), 12u);
+  for (size_t i = 1; i < 6; ++i) EXPECT_EQ(suite.episodes[i].overrides, suite.episodes[0].overrides);
+  EXPECT_NE(suite.episodes[6].overrides, suite.episodes[0].overrides);
+  EXPECT_EQ(suite.episodes[6].override_values().map.at(0).second.scalar, "1.5");
+  // An episode made by hand has no overrides and materialises the file as it is.
+  EpisodeSpec plain;
+  plain.scenario_file = (dir_ / "b.yaml").string();
+  EXPECT_TRUE(plain.override_values().is_null());
+  EXPECT_DOUBLE_EQ(materialise(plain).robot.max_speed, load_scenario(plain.scenario_file).robot.max_speed);
+}
+
+// A 100-byte vary block must not make `validate` or `sweep` spend minutes and gigabytes
+// validating variations: more than kMaxVariations is one located error, before any is built.
+TEST_F(SuiteFiles, TooManyVariationsAreRefusedAtTheVaryBlock) {
+  std::string speeds, radii;
+  for (int i = 0; i < 1000; ++i) speeds += (i ? ", " : "") + std::to_string(0.5 + i * 0.001);
+  for (int i = 0; i < 101; ++i) radii += (i ? ", " : "") + std::to_string(0.2 + i * 0.001);
+  write("s.yaml", "format: socnav/suite@1\nname: s\nscenarios: [b.yaml]\npolicies: [stop]\n"
+                  "vary:\n  robot.max_speed: [" + speeds + "]\n  robot.goal_radius: [" + radii + "]\n");
+  const std::string e = error_of([&] { load_suite((dir_ / "s.yaml").string()); });
+  EXPECT_EQ(e.find('\n'), std::string::npos) << e;
+  EXPECT_NE(e.find("s.yaml:6:3: vary: more than 100000 variations"), std::string::npos) << e;
+}
+
 TEST_F(SuiteFiles, BadVariationIsRejectedAtSuiteLoad) {
   write("s.yaml",
         "format: socnav/suite@1\nname: s\nscenarios: [b.yaml]\npolicies: [stop]\n"

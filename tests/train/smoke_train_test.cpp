@@ -374,6 +374,17 @@ TEST(TrainConfigFile, BadConfigsNameTheKey) {
   expect_error(head + "sft: {action_weight: 0}\n", "sft.action_weight");
   expect_error("format: socnav/train@1\ndata: [d\n", "t.yaml:");
   expect_error(head + "model: " + std::string(3000, '[') + "\n", "t.yaml:");  // too deep
+  expect_error(head + "model: " + std::string(70, '[') + "\n", "nested deeper than 64 levels");
+  // The scenario files' limits hold here too (common/yaml_limits.h): an alias bomb is refused at
+  // the alias that crosses the node limit, before yaml-cpp builds (or walks) any tree.
+  std::string bomb = head + "a0: &a0 [x, x, x, x, x, x, x, x, x, x]\n";
+  for (int i = 1; i < 9; ++i) {
+    const std::string p = "*a" + std::to_string(i - 1);
+    bomb += "a" + std::to_string(i) + ": &a" + std::to_string(i) + " [" + p + ", " + p + ", " + p +
+            ", " + p + ", " + p + ", " + p + ", " + p + ", " + p + ", " + p + ", " + p + "]\n";
+  }
+  expect_error(bomb, "an alias bomb?");
+  expect_error(head + "task_prompt: \"caf\xe9\"\n", "t.yaml:4:");  // Latin-1, not UTF-8
   // Not a regular file: one located error, not a hang on a FIFO or a read of /dev/zero.
   for (const char* path : {"/dev/zero", "/tmp"}) {
     try {
