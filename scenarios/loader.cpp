@@ -573,7 +573,9 @@ Scenario scenario_from_value(const Value& doc) {
   s.stop_on_collision = doc.boolean("stop_on_collision", s.stop_on_collision);
   if (const Value* v = doc.find("vary")) {
     s.vary = *v;
-    expand_vary(s.vary, Value{});  // a malformed vary: block is an error even outside a suite
+    // A malformed vary: block is an error even outside a suite. Checked, not expanded: every
+    // variation is materialised through here, and expanding N variations each time was O(N^2).
+    check_vary(s.vary);
   }
   s.resolved = doc;
   check_geometry(s, doc);

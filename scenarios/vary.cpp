@@ -279,11 +279,25 @@ Value apply_overrides(const Value& doc, const Value& overrides) {
   return out;
 }
 
-std::vector<Variation> expand_vary(const Value& scenario_vary, const Value& suite_vary) {
+namespace {
+
+// A vary: expansion before anything is drawn: the merged axes, checked (paths, samples, the
+// variation count), and how many grid points and draws they make.
+struct VaryPlan {
+  std::vector<Axis> axes;        // file order (scenario axes, then new suite axes)
+  std::vector<size_t> grid, random;  // indices into axes
+  long long samples = 1;
+  std::uint64_t seed = 0;
+  size_t grid_points = 1;
+};
+
+VaryPlan plan_vary(const Value& scenario_vary, const Value& suite_vary) {
   VaryBlock own = parse_block(scenario_vary);
   VaryBlock suite = parse_block(suite_vary);
+  VaryPlan plan;
   // Suite axes replace the scenario's axes with the same key; others are appended.
-  std::vector<Axis> axes = own.axes;
+  std::vector<Axis>& axes = plan.axes;
+  axes = own.axes;
   for (const auto& a : suite.axes) {
     bool replaced = false;
     for (auto& existing : axes)
@@ -294,7 +308,7 @@ std::vector<Variation> expand_vary(const Value& scenario_vary, const Value& suit
     if (!replaced) axes.push_back(a);
   }
   long long samples = suite.samples >= 0 ? suite.samples : own.samples;
-  std::uint64_t seed = suite.seed_given ? suite.seed : own.seed;
+  plan.seed = suite.seed_given ? suite.seed : own.seed;
   bool any_random = false;
   for (const auto& a : axes) any_random = any_random || a.random;
   if (any_random && samples < 0) {
@@ -303,28 +317,47 @@ std::vector<Variation> expand_vary(const Value& scenario_vary, const Value& suit
       if (a.random) where = a.spec;
     where->fail("vary: a random axis needs 'samples: N' (how many draws) in the same vary block");
   }
-  if (!any_random) samples = 1;
+  plan.samples = any_random ? samples : 1;
   for (const auto& a : axes) parse_path(a.key, *a.spec);  // reject bad paths early
+  for (size_t i = 0; i < axes.size(); ++i) (axes[i].random ? plan.random : plan.grid).push_back(i);
 
-  std::vector<const Axis*> grid, random;
-  for (const auto& a : axes) (a.random ? random : grid).push_back(&a);
-
-  // Draw every random axis up front, from its own stream, so adding an axis never changes the
-  // values of another.
-  size_t grid_points = 1;
   // Checked as it grows: a product of many axes could wrap size_t and pass a final check.
-  for (const Axis* a : grid) {
-    grid_points *= a->spec->list.size();
-    if (grid_points > kMaxVariations) break;
+  for (size_t g : plan.grid) {
+    plan.grid_points *= axes[g].spec->list.size();
+    if (plan.grid_points > kMaxVariations) break;
   }
-  if (grid_points > kMaxVariations || grid_points * static_cast<size_t>(samples) > kMaxVariations) {
+  if (plan.grid_points > kMaxVariations ||
+      plan.grid_points * static_cast<size_t>(plan.samples) > kMaxVariations) {
     (suite.where ? suite.where : own.where)
         ->fail("more than " + std::to_string(kMaxVariations) +
                " variations (split the grid into several suites)");
   }
+  return plan;
+}
+
+}  // namespace
+
+void check_vary(const Value& scenario_vary) {
+  const VaryPlan plan = plan_vary(scenario_vary, Value{});
+  // A distribution's errors come up on its first draw, whatever the stream.
+  Rng rng(0);
+  for (size_t r : plan.random) draw(*plan.axes[r].spec, rng);
+}
+
+std::vector<Variation> expand_vary(const Value& scenario_vary, const Value& suite_vary) {
+  const VaryPlan plan = plan_vary(scenario_vary, suite_vary);
+  const std::vector<Axis>& axes = plan.axes;
+  const long long samples = plan.samples;
+  const size_t grid_points = plan.grid_points;
+  std::vector<const Axis*> grid, random;
+  for (size_t g : plan.grid) grid.push_back(&axes[g]);
+  for (size_t r : plan.random) random.push_back(&axes[r]);
+
+  // Draw every random axis up front, from its own stream, so adding an axis never changes the
+  // values of another.
   std::vector<std::vector<Value>> drawn(random.size());
   for (size_t r = 0; r < random.size(); ++r) {
-    Rng rng(derive_seed(seed, "vary:" + random[r]->key));
+    Rng rng(derive_seed(plan.seed, "vary:" + random[r]->key));
     for (size_t k = 0; k < grid_points * static_cast<size_t>(samples); ++k)
       drawn[r].push_back(draw(*random[r]->spec, rng));
   }

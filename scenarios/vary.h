@@ -39,6 +39,10 @@ struct Variation {
 // Returns {""} (one empty variation) when nothing varies. Throws InputError on a malformed block.
 std::vector<Variation> expand_vary(const Value& scenario_vary, const Value& suite_vary);
 
+// Checks a scenario's own vary: block as expand_vary would (axes, paths, distributions, the
+// variation count) without expanding it: cheap, so every load of the scenario may call it.
+void check_vary(const Value& scenario_vary);
+
 // Sets `value` at `key_path` inside `doc` (a map): creates missing map keys, requires list
 // indices to exist. Throws InputError at `value`'s location on a bad path.
 void set_path(Value& doc, const std::string& key_path, const Value& value);

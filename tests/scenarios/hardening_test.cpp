@@ -346,6 +346,29 @@ TEST_F(Hardening, ImageReadersReadOnlyRegularFiles) {
 
 // ---- Class 2: a small file cannot expand into unbounded memory or time.
 
+// A few bytes of vary: may name many variations. Each is validated once, in linear time: a
+// scenario used to re-expand its whole vary: block for every variation it materialised (20,000
+// variations took about 25 minutes); a grid over kMaxVariations is refused at the block.
+TEST_F(Hardening, BigVaryBlocksValidateInLinearTimeOrAreRefused) {
+  const std::string scenario = kBase + "vary:\n  robot.max_speed: {uniform: [0.5, 1.0]}\n  samples: 20000\n";
+  const CliRun ok = socnav("scenarios validate " + write("many.yaml", scenario));
+  EXPECT_EQ(ok.code, 0) << ok.out;
+  EXPECT_LT(ok.seconds, 15.0);
+  const CliRun suite = socnav("scenarios validate " +
+                              write("many_suite.yaml", "format: socnav/suite@1\nname: s\n"
+                                                       "scenarios: [many.yaml]\nseeds: 3\n"
+                                                       "policies: [stop]\n"));
+  EXPECT_EQ(suite.code, 0) << suite.out;
+  EXPECT_LT(suite.seconds, 15.0);
+  std::string speeds, radii;
+  for (int i = 0; i < 1000; ++i) speeds += (i ? ", " : "") + std::to_string(0.5 + i * 0.0004);
+  for (int i = 0; i < 1000; ++i) radii += (i ? ", " : "") + std::to_string(0.2 + i * 0.0001);
+  const std::string grid = write("grid.yaml", kBase + "vary:\n  robot.max_speed: [" + speeds +
+                                                  "]\n  robot.goal_radius: [" + radii + "]\n");
+  EXPECT_CLI_ERROR(socnav("run " + grid + " --out " + path("out")), grid + ":5:3: vary: ",
+                   "more than 100000 variations");
+}
+
 TEST_F(Hardening, AliasBombsAreRefusedBeforeAnyTreeIsBuilt) {
   // 10 items, then 20 levels of 10 aliases each: 10^21 nodes from 1.4 KB.
   std::string bomb = "format: socnav/scenario@1\nname: t\na0: &a0 [x, x, x, x, x, x, x, x, x, x]\n";
