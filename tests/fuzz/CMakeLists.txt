@@ -37,7 +37,7 @@ if(CMAKE_SOURCE_DIR STREQUAL CMAKE_CURRENT_SOURCE_DIR)
 
   file(GLOB core_sources ${root}/common/*.cpp ${root}/sim/core/*.cpp)
   add_library(fuzz_core STATIC ${core_sources})
-  target_link_libraries(fuzz_core PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json PRIVATE box2d::box2d)
+  target_link_libraries(fuzz_core PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json PRIVATE box2d::box2d yaml-cpp)
   file(GLOB scenario_sources ${root}/scenarios/*.cpp)
   add_library(fuzz_scenarios STATIC ${scenario_sources})
   target_link_libraries(fuzz_scenarios PUBLIC fuzz_core PRIVATE yaml-cpp)

@@ -24,6 +24,7 @@
 #include "render/image_io.h"
 #include "common/input_error.h"
 #include "tests/model_io/scratch_dir_test.h"
+#include "tests/memory_limit.h"
 
 namespace socnav::model {
 namespace {
@@ -492,7 +493,7 @@ TEST_F(CheckpointHardening, TheCliAnswersEachLieWithExitTwoAndOneLine) {
   for (const auto& c : cases) {
     const fs::path dir = embedded_copy(c.name);
     c.lie(dir);
-    const std::string cmd = "ulimit -v 4194304; timeout -s KILL 15 " + socnav.string() +
+    const std::string cmd = std::string(socnav::testing::memory_limit_prefix()) + "timeout -s KILL 15 " + socnav.string() +
                             " ask --model " + dir.string() + " --image " + png +
                             " 'What should the robot do?' 2>&1";
     const auto t0 = std::chrono::steady_clock::now();

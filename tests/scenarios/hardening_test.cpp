@@ -20,6 +20,7 @@
 #include "scenarios/scenario.h"
 #include "scenarios/value.h"
 #include "common/utf8.h"
+#include "tests/memory_limit.h"
 
 namespace socnav::scenarios {
 namespace {
@@ -63,7 +64,7 @@ struct CliRun {
 
 // build/socnav with stdout and stderr together, killed after 15 s, in 4 GB of address space.
 CliRun socnav(const std::string& args) {
-  const std::string cmd = "ulimit -v 4194304; timeout -s KILL 15 " +
+  const std::string cmd = std::string(socnav::testing::memory_limit_prefix()) + "timeout -s KILL 15 " +
                           std::string(SOCNAV_BINARY_DIR) + "/socnav " + args + " 2>&1";
   CliRun r;
   auto t0 = std::chrono::steady_clock::now();
