@@ -34,6 +34,9 @@ fuzz: deps
 	tests/fuzz/run-fuzz $(FUZZ_BUILD) $(FUZZ_RUNS) $(FUZZ_TIME) $(FUZZ_TARGETS)
 
 # The whole test suite under AddressSanitizer + UndefinedBehaviorSanitizer (GCC), in build-asan/.
+# Leaks kept by Mesa are suppressed (tests/sanitize/lsan.supp). The SentencePiece test is left
+# out: its shim is dlmopen()ed into a second link namespace, where a second ASan runtime cannot
+# start ("shadow memory range interleaves"). Figures in docs/testing.md.
 ASAN_BUILD ?= build-asan
 SANITIZE_FLAGS ?= -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined
 sanitize: deps
@@ -45,7 +48,9 @@ sanitize: deps
 	  $(if $(shell command -v ccache),-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
 	cmake --build $(ASAN_BUILD) -j $(JOBS)
 	cd $(ASAN_BUILD) && ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:detect_odr_violation=0 \
+	  LSAN_OPTIONS=suppressions=$(CURDIR)/tests/sanitize/lsan.supp \
 	  UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+	  GTEST_FILTER=-TokenizerTest.SentencePieceModelTrainedHere \
 	  ctest --output-on-failure -j $(JOBS) --timeout 3600
 
 clean:
