@@ -34,7 +34,7 @@ fuzz: deps
 	tests/fuzz/run-fuzz $(FUZZ_BUILD) $(FUZZ_RUNS) $(FUZZ_TIME) $(FUZZ_TARGETS)
 
 # The whole test suite under AddressSanitizer + UndefinedBehaviorSanitizer (GCC), in build-asan/.
-# Leaks kept by Mesa are suppressed (tests/sanitize/lsan.supp). The SentencePiece test is left
+# What Mesa and fontconfig keep until exit is not reported (tests/sanitize/lsan.supp). The SentencePiece test is left
 # out: its shim is dlmopen()ed into a second link namespace, where a second ASan runtime cannot
 # start ("shadow memory range interleaves"). Figures in docs/testing.md.
 ASAN_BUILD ?= build-asan

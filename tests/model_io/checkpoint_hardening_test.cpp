@@ -493,7 +493,8 @@ TEST_F(CheckpointHardening, TheCliAnswersEachLieWithExitTwoAndOneLine) {
   for (const auto& c : cases) {
     const fs::path dir = embedded_copy(c.name);
     c.lie(dir);
-    const std::string cmd = std::string(socnav::testing::memory_limit_prefix()) + "timeout -s KILL 15 " + socnav.string() +
+    const std::string cmd = std::string(socnav::testing::memory_limit_prefix()) +
+                            "timeout -s KILL 15 " + socnav.string() +
                             " ask --model " + dir.string() + " --image " + png +
                             " 'What should the robot do?' 2>&1";
     const auto t0 = std::chrono::steady_clock::now();

@@ -62,10 +62,11 @@ struct CliRun {
   double seconds = 0;
 };
 
-// build/socnav with stdout and stderr together, killed after 15 s, in 4 GB of address space.
+// build/socnav with stdout and stderr together, killed after 15 s, in 4 GB (tests/memory_limit.h).
 CliRun socnav(const std::string& args) {
-  const std::string cmd = std::string(socnav::testing::memory_limit_prefix()) + "timeout -s KILL 15 " +
-                          std::string(SOCNAV_BINARY_DIR) + "/socnav " + args + " 2>&1";
+  const std::string cmd = std::string(socnav::testing::memory_limit_prefix()) +
+                          "timeout -s KILL 15 " + std::string(SOCNAV_BINARY_DIR) + "/socnav " +
+                          args + " 2>&1";
   CliRun r;
   auto t0 = std::chrono::steady_clock::now();
   FILE* pipe = popen(cmd.c_str(), "r");
@@ -348,10 +349,12 @@ TEST_F(Hardening, ImageReadersReadOnlyRegularFiles) {
 // ---- Class 2: a small file cannot expand into unbounded memory or time.
 
 // A few bytes of vary: may name many variations. Each is validated once, in linear time: a
-// scenario used to re-expand its whole vary: block for every variation it materialised (20,000
-// variations took about 25 minutes); a grid over kMaxVariations is refused at the block.
+// scenario used to re-expand its whole vary: block for every variation it materialised (4,000
+// variations took 53 s, so 20,000 would take about 20 minutes); a grid over kMaxVariations is
+// refused at the block.
 TEST_F(Hardening, BigVaryBlocksValidateInLinearTimeOrAreRefused) {
-  const std::string scenario = kBase + "vary:\n  robot.max_speed: {uniform: [0.5, 1.0]}\n  samples: 20000\n";
+  const std::string scenario =
+      kBase + "vary:\n  robot.max_speed: {uniform: [0.5, 1.0]}\n  samples: 20000\n";
   const CliRun ok = socnav("scenarios validate " + write("many.yaml", scenario));
   EXPECT_EQ(ok.code, 0) << ok.out;
   EXPECT_LT(ok.seconds, 15.0);
