@@ -16,6 +16,7 @@
 namespace socnav {
 
 SourceLocation yaml_location(const std::string& file, const YAML::Mark& m) {
+  if (m.line < 0) return {file, 1, 1};  // a mark yaml-cpp could not place: the file's start
   return {file, m.line + 1, m.column + 1};
 }
 

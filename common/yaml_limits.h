@@ -21,7 +21,7 @@ inline constexpr long long kMaxYamlExpandedBytes = 64LL << 20;  // scalar text, 
 // errors are left to the parser that follows.
 void check_yaml_limits(const std::string& text, const std::string& file);
 
-// FILE:LINE:COL of a yaml-cpp mark (0-based line and column).
+// FILE:LINE:COL of a yaml-cpp mark (0-based line and column); FILE:1:1 when it has none.
 SourceLocation yaml_location(const std::string& file, const YAML::Mark& mark);
 
 }  // namespace socnav

@@ -1,6 +1,5 @@
 #include "scenarios/value.h"
 
-#include <yaml-cpp/depthguard.h>
 #include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/yaml.h>
 
@@ -274,13 +273,8 @@ Value parse_yaml(const std::string& text, const std::string& file_name) {
   try {
     check_yaml_limits(text, file_name);
     root = YAML::Load(text);
-  } catch (const YAML::DeepRecursion& e) {
-    throw InputError(yaml_location(file_name, e.mark),
-                     "YAML nested deeper than " + std::to_string(kMaxYamlDepth) + " levels");
-  } catch (const YAML::Exception& e) {
-    SourceLocation at = e.mark.line >= 0 ? yaml_location(file_name, e.mark)
-                                         : SourceLocation{file_name, 1, 1};
-    throw InputError(at, "malformed YAML: " + e.msg);
+  } catch (const YAML::Exception& e) {  // syntax errors (check_yaml_limits bounds the depth)
+    throw InputError(yaml_location(file_name, e.mark), "malformed YAML: " + e.msg);
   }
   ConvertBudget budget{file_name};
   Value doc = convert(root, budget, "", {file_name, 1, 1});

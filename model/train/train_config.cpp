@@ -130,8 +130,7 @@ TrainConfig parse_train_config(const std::string& yaml, const std::string& name)
     check_yaml_limits(yaml, name);  // UTF-8, depth and aliases bounded before any tree is built
     doc = YAML::Load(yaml);
   } catch (const YAML::Exception& e) {  // parse errors
-    throw InputError(e.mark.line >= 0 ? yaml_location(name, e.mark) : SourceLocation{name, 1, 1},
-                     "malformed YAML: " + e.msg);
+    throw InputError(yaml_location(name, e.mark), "malformed YAML: " + e.msg);
   }
   const Node root{doc, "", &name};
   if (!doc.IsMap()) throw InputError({name, 1, 1}, "expected a training config (a YAML map)");

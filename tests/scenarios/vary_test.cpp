@@ -194,6 +194,11 @@ class SuiteFiles : public ::testing::Test {
   void write(const std::string& name, const std::string& text) {
     std::ofstream(dir_ / name) << text;
   }
+  // Writes the suite file s.yaml and returns its path.
+  std::string suite_file(const std::string& text) {
+    write("s.yaml", text);
+    return (dir_ / "s.yaml").string();
+  }
   static constexpr const char* kScenario =
       "format: socnav/scenario@1\n"
       "robot: {start: [0, 0, 0], goal: [5, 0]}\n"
@@ -205,10 +210,10 @@ class SuiteFiles : public ::testing::Test {
 };
 
 TEST_F(SuiteFiles, ExpandsScenarioAndSuiteVaryInOrder) {
-  write("s.yaml",
-        "format: socnav/suite@1\nname: s\nscenarios: [a.yaml, b.yaml]\nseeds: [4, 5]\n"
-        "policies: [goal-straight]\nvary:\n  robot.max_speed: [0.5, 1.5]\n");
-  Suite suite = load_suite((dir_ / "s.yaml").string());
+  const std::string path = suite_file(
+      "format: socnav/suite@1\nname: s\nscenarios: [a.yaml, b.yaml]\nseeds: [4, 5]\n"
+      "policies: [goal-straight]\nvary:\n  robot.max_speed: [0.5, 1.5]\n");
+  Suite suite = load_suite(path);
   // a: 2 (own) x 2 (suite) variations, b: 2 (suite); times 2 seeds.
   ASSERT_EQ(suite.episodes.size(), 12u);
   EXPECT_EQ(suite.episodes[0].variation,
@@ -228,7 +233,7 @@ TEST_F(SuiteFiles, ExpandsScenarioAndSuiteVaryInOrder) {
   EXPECT_EQ(s.crowd.people[1].start, sim::Vec2(3, -1));
 
   // Keys are unique, config hashes differ between variations and repeat on reload.
-  Suite again = load_suite((dir_ / "s.yaml").string());
+  Suite again = load_suite(path);
   std::set<std::string> keys;
   for (size_t i = 0; i < suite.episodes.size(); ++i) {
     keys.insert(suite.episodes[i].key());
@@ -244,19 +249,20 @@ TEST_F(SuiteFiles, ExpandsScenarioAndSuiteVaryInOrder) {
 // The episodes of one variation (its seeds and policies) share one copy of its overrides, so a
 // suite of many variations x many seeds does not copy each variation per episode.
 TEST_F(SuiteFiles, EpisodesOfOneVariationShareItsOverrides) {
-  write("s.yaml",
-        "format: socnav/suite@1\nname: s\nscenarios: [b.yaml]\nseeds: 3\n"
-        "policies: [goal-straight, stop]\nvary:\n  robot.max_speed: [0.5, 1.5]\n");
-  Suite suite = load_suite((dir_ / "s.yaml").string());
+  Suite suite = load_suite(suite_file(
+      "format: socnav/suite@1\nname: s\nscenarios: [b.yaml]\nseeds: 3\n"
+      "policies: [goal-straight, stop]\nvary:\n  robot.max_speed: [0.5, 1.5]\n"));
   ASSERT_EQ(suite.episodes.size(), 12u);
-  for (size_t i = 1; i < 6; ++i) EXPECT_EQ(suite.episodes[i].overrides, suite.episodes[0].overrides);
+  for (size_t i = 1; i < 6; ++i)
+    EXPECT_EQ(suite.episodes[i].overrides, suite.episodes[0].overrides);
   EXPECT_NE(suite.episodes[6].overrides, suite.episodes[0].overrides);
   EXPECT_EQ(suite.episodes[6].override_values().map.at(0).second.scalar, "1.5");
   // An episode made by hand has no overrides and materialises the file as it is.
   EpisodeSpec plain;
   plain.scenario_file = (dir_ / "b.yaml").string();
   EXPECT_TRUE(plain.override_values().is_null());
-  EXPECT_DOUBLE_EQ(materialise(plain).robot.max_speed, load_scenario(plain.scenario_file).robot.max_speed);
+  EXPECT_DOUBLE_EQ(materialise(plain).robot.max_speed,
+                   load_scenario(plain.scenario_file).robot.max_speed);
 }
 
 // A 100-byte vary block must not make `validate` or `sweep` spend minutes and gigabytes
@@ -265,9 +271,11 @@ TEST_F(SuiteFiles, TooManyVariationsAreRefusedAtTheVaryBlock) {
   std::string speeds, radii;
   for (int i = 0; i < 1000; ++i) speeds += (i ? ", " : "") + std::to_string(0.5 + i * 0.001);
   for (int i = 0; i < 101; ++i) radii += (i ? ", " : "") + std::to_string(0.2 + i * 0.001);
-  write("s.yaml", "format: socnav/suite@1\nname: s\nscenarios: [b.yaml]\npolicies: [stop]\n"
-                  "vary:\n  robot.max_speed: [" + speeds + "]\n  robot.goal_radius: [" + radii + "]\n");
-  const std::string e = error_of([&] { load_suite((dir_ / "s.yaml").string()); });
+  const std::string path =
+      suite_file("format: socnav/suite@1\nname: s\nscenarios: [b.yaml]\npolicies: [stop]\n"
+                 "vary:\n  robot.max_speed: [" + speeds + "]\n  robot.goal_radius: [" + radii +
+                 "]\n");
+  const std::string e = error_of([&] { load_suite(path); });
   EXPECT_EQ(e.find('\n'), std::string::npos) << e;
   EXPECT_NE(e.find("s.yaml:6:3: vary: more than 100000 variations"), std::string::npos) << e;
 }
