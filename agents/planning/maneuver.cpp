@@ -188,7 +188,9 @@ ManeuverGoal shape_maneuver(const PlanRequest& r, const RouteField* route,
       g.note = "no room to back up";
       for (double d : {cfg.back_up_distance, 0.45, 0.3, 0.15}) {
         sim::Vec2 c = pos + d * back;
-        bool clear = walls.segment_free(pos, c, radius);
+        // The end keeps the wall margin that every other sub-goal keeps: a reverse that ends
+        // at bare radius has no room for the tracker's overshoot and touches the wall.
+        bool clear = walls.point_free(c, keep) && walls.segment_free(pos, c, radius);
         double t = d / std::max(g.speed, 0.05);
         for (const auto& p : r.people)
           if ((p.at(t) - c).norm() < radius + p.radius + 0.1) clear = false;

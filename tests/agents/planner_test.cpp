@@ -196,6 +196,29 @@ TEST(OmplPlanner, ManeuversShapeThePlan) {
   EXPECT_NEAR(max_v_mod, 0.6, 1e-6);
 }
 
+TEST(OmplPlanner, BackingUpKeepsTheWallMargin) {
+  // robot_crowding: the robot kept saying "back up" with the wall behind it; each 0.15 m
+  // reverse was allowed down to the bare radius, and the tracker's overshoot hit the wall.
+  auto map = corridor();  // its end wall is at x = 0
+  auto planner = make_planner("ompl");
+  ManeuverConfig maneuvers;
+  for (double x : {0.35, 0.4, 0.45, 0.47, 0.5, 0.6, 0.8, 1.0}) {
+    PlanRequest r = request(map, {Maneuver::kBackUp, Speed::kSlow, ""});
+    r.robot.pose = {x, 0.0, 0.0};
+    r.robot.v = -0.3;  // already backing at slow speed
+    Plan p = planner->plan(r);
+    for (const auto& q : p.trajectory.points)  // braking from 0.3 m/s takes 0.045 m
+      EXPECT_GT(q.pose.x, r.robot.radius) << "start x " << x << ", t " << q.t;
+    ManeuverGoal g = shape_maneuver(r, nullptr, maneuvers);
+    if (g.kind == ManeuverGoal::Kind::kReverse)
+      EXPECT_GE(g.subgoal.x(), r.robot.radius + maneuvers.wall_margin - 1e-9) << "start x " << x;
+  }
+  // With room behind it the robot still backs up the full distance.
+  PlanRequest r = request(map, {Maneuver::kBackUp, Speed::kSlow, ""});
+  r.robot.pose = {2.0, 0.0, 0.0};
+  EXPECT_NEAR(shape_maneuver(r, nullptr, maneuvers).subgoal.x(), 2.0 - maneuvers.back_up_distance, 1e-9);
+}
+
 TEST(OmplPlanner, YieldHoldsAndFollowStaysBehind) {
   auto map = corridor();
   auto planner = make_planner("ompl");
