@@ -1,5 +1,7 @@
 #include "model/train/examples.h"
 
+#include <algorithm>
+#include <cmath>
 #include <fstream>
 #include <sstream>
 
@@ -133,6 +135,19 @@ std::vector<float> action_answer_weights(const Tokenizer& tok, const std::vector
     before = upto;
   }
   return w;
+}
+
+std::map<std::string, int> rare_action_repeats(const std::vector<DialogSample>& dialogs, double power) {
+  std::map<std::string, int> counts, repeats;
+  if (power <= 0) return repeats;
+  for (const auto& d : dialogs)
+    for (const auto& t : d.turns)
+      if (is_action_question(t.question)) ++counts[t.answer];
+  int most = 0;
+  for (const auto& [answer, n] : counts) most = std::max(most, n);
+  for (const auto& [answer, n] : counts)
+    repeats[answer] = std::clamp(static_cast<int>(std::lround(std::pow(static_cast<double>(most) / n, power))), 1, 8);
+  return repeats;
 }
 
 std::vector<int> encode_prompt(const Tokenizer& tok, const std::string& question, int image_token_id,

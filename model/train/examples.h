@@ -7,6 +7,7 @@
 //
 // Labels are -100 everywhere except on the assistant answers and their end-of-text token (loss
 // on assistant tokens only). "<image>" becomes the model's image placeholder id. Torch-free.
+#include <map>
 #include <string>
 #include <utility>
 #include <vector>
@@ -61,6 +62,10 @@ bool is_action_question(const std::string& question);
 std::vector<float> action_answer_weights(const Tokenizer& tok, const std::vector<QaTurn>& turns,
                                          const EncodedText& encoded, int image_token_id, bool task_prompt,
                                          double weight);
+// How often each action answer's single-turn example is seen: round((n_max / n)^power), at
+// most 8, where n counts the dialogs whose action question has that answer and n_max is the
+// commonest answer's count. Empty when power is 0 (every example once).
+std::map<std::string, int> rare_action_repeats(const std::vector<DialogSample>& dialogs, double power);
 // The inference prompt for one question (ends in "ASSISTANT:"), image placeholder included when
 // the question has "<image>".
 std::vector<int> encode_prompt(const Tokenizer& tok, const std::string& question, int image_token_id,

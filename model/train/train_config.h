@@ -81,6 +81,11 @@ struct SftSettings {
   // next-token loss over all answers, the paper's). The decision is a few tokens of a long
   // five-turn dialog; a weight > 1 makes it count.
   double action_weight = 1.0;
+  // Rare decisions repeated: the single-turn action example of a frame whose action the train
+  // split has n times (the commonest: n_max) is seen round((n_max / n)^power) times, at most 8
+  // (0: once each). The rare actions (stop, turns, follow) are a few percent of the frames and
+  // are otherwise never answered.
+  double rare_action_power = 0.0;
 };
 
 struct DpoSettings {

@@ -924,17 +924,22 @@ StageResult train_sft(const TrainConfig& c, const RunOptions& o) {
       e.weights = action_answer_weights(*tok, turns, e, vc.image_token_index, c.task_prompt, s.action_weight);
     return e;
   };
+  const std::map<std::string, int> repeats = rare_action_repeats(dialogs, s.rare_action_power);
   for (const auto& d : dialogs) {
     texts.push_back(encode(d.turns));
     images.push_back(d.image);
     for (size_t q = 0; q < d.turns.size(); ++q) {
-      if (s.single_turn == "all" || (s.single_turn == "action" && is_action_question(d.turns[q].question))) {
+      const bool action = is_action_question(d.turns[q].question);
+      if (s.single_turn == "all" || (s.single_turn == "action" && action)) {
         QaTurn t = d.turns[q];
         // Asked alone, the question opens the prompt: the image and the observation go first.
         if (t.question.find(kImageTag) == std::string::npos)
           t.question = std::string(kImageTag) + "\n" + (d.observation.empty() ? "" : d.observation + "\n") + t.question;
-        texts.push_back(encode({t}));
-        images.push_back(d.image);
+        const int n = action && repeats.count(t.answer) ? repeats.at(t.answer) : 1;
+        for (int k = 0; k < n; ++k) {
+          texts.push_back(encode({t}));
+          images.push_back(d.image);
+        }
       }
     }
   }
@@ -970,6 +975,7 @@ StageResult train_sft(const TrainConfig& c, const RunOptions& o) {
   settings["variant"] = s.variant;
   settings["single_turn"] = s.single_turn;
   settings["action_weight"] = s.action_weight;
+  settings["rare_action_power"] = s.rare_action_power;
   settings["examples"] = texts.size();
   return finish_vlm_stage("sft", c, dir, *vlm, lr, t0, settings);
 }

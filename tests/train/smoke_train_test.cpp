@@ -298,6 +298,27 @@ TEST(SmokeTraining, ActionWeightsLandOnTheActionAnswerOnly) {
   fs::remove_all(out);
 }
 
+TEST(SmokeTraining, RareActionsAreRepeatedByTheirRarity) {
+  auto dialog = [](const std::string& action) {
+    DialogSample d;
+    d.turns = {{"<image>\nWhat do you perceive from the image?", "People."},
+               {"What should the robot do?", action}};
+    return d;
+  };
+  std::vector<DialogSample> dialogs;
+  for (int i = 0; i < 64; ++i) dialogs.push_back(dialog("forward"));
+  for (int i = 0; i < 16; ++i) dialogs.push_back(dialog("veer"));
+  dialogs.push_back(dialog("stop"));
+  EXPECT_TRUE(rare_action_repeats(dialogs, 0).empty());
+  auto r = rare_action_repeats(dialogs, 0.5);  // sqrt(64 / n), at most 8
+  EXPECT_EQ(r.at("forward"), 1);
+  EXPECT_EQ(r.at("veer"), 2);
+  EXPECT_EQ(r.at("stop"), 8);
+  EXPECT_EQ(r.size(), 3u);  // only action answers are counted
+  EXPECT_EQ(rare_action_repeats(dialogs, 1.0).at("stop"), 8);  // capped
+  EXPECT_EQ(rare_action_repeats(dialogs, 1.0).at("veer"), 4);
+}
+
 TEST(SmokeTraining, BrokenFactsAreInputErrorsAtTheLine) {
   const fs::path data = fs::path(::testing::TempDir()) / "socnav_broken_facts";
   const fs::path out = fs::path(::testing::TempDir()) / "socnav_broken_facts_out";
@@ -372,6 +393,10 @@ TEST(TrainConfigFile, BadConfigsNameTheKey) {
   expect_error(head + "model: {observation: [route, route]}\n", "listed twice");
   expect_error(head + "foundation: {objective: clip}\n", "foundation.objective");
   expect_error(head + "sft: {action_weight: 0}\n", "sft.action_weight");
+  expect_error(head + "sft: {rare_action_power: -1}\n", "sft.rare_action_power");
+  expect_error(head + "sft: {rare_action_power: 0.5}\n", "set 'sft.single_turn'");  // nothing to repeat
+  EXPECT_EQ(parse_train_config(head + "sft: {single_turn: action, rare_action_power: 0.5}\n", "t.yaml")
+                .sft.rare_action_power, 0.5);
   expect_error("format: socnav/train@1\ndata: [d\n", "t.yaml:");
   expect_error(head + "model: " + std::string(3000, '[') + "\n", "t.yaml:");  // too deep
   expect_error(head + "model: " + std::string(70, '[') + "\n", "nested deeper than 64 levels");
