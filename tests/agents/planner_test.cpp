@@ -210,8 +210,9 @@ TEST(OmplPlanner, BackingUpKeepsTheWallMargin) {
     for (const auto& q : p.trajectory.points)  // braking from 0.3 m/s takes 0.045 m
       EXPECT_GT(q.pose.x, r.robot.radius) << "start x " << x << ", t " << q.t;
     ManeuverGoal g = shape_maneuver(r, nullptr, maneuvers);
-    if (g.kind == ManeuverGoal::Kind::kReverse)
+    if (g.kind == ManeuverGoal::Kind::kReverse) {
       EXPECT_GE(g.subgoal.x(), r.robot.radius + maneuvers.wall_margin - 1e-9) << "start x " << x;
+    }
   }
   // With room behind it the robot still backs up the full distance.
   PlanRequest r = request(map, {Maneuver::kBackUp, Speed::kSlow, ""});
