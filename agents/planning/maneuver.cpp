@@ -123,6 +123,12 @@ ManeuverGoal shape_maneuver(const PlanRequest& r, const RouteField* route,
     g.heading = heading;
     g.tolerance = tolerance;
   };
+  // A sub-goal the robot can drive straight to: it keeps the wall margin, and the way there
+  // clears the walls (a reverse that ended at bare radius left no room for the tracker's
+  // overshoot and touched the wall).
+  auto reachable = [&](sim::Vec2 c) {
+    return walls.point_free(c, keep) && walls.segment_free(pos, c, radius);
+  };
   double dir_angle = std::atan2(dir.y(), dir.x());
   double goal_tol = ahead_is_goal ? std::max(0.05, 0.5 * r.goal_radius) : 0.25;
 
@@ -174,7 +180,7 @@ ManeuverGoal shape_maneuver(const PlanRequest& r, const RouteField* route,
       g.note = "no room to turn: rotate in place";
       for (double reach : {cfg.turn_reach, 2.0, 1.5, 1.0}) {
         sim::Vec2 c = pos + reach * heading_vector(angle);
-        if (walls.point_free(c, keep) && walls.segment_free(pos, c, radius)) {
+        if (reachable(c)) {
           drive_to(c, angle, 0.25);
           g.note.clear();
           break;
@@ -188,9 +194,7 @@ ManeuverGoal shape_maneuver(const PlanRequest& r, const RouteField* route,
       g.note = "no room to back up";
       for (double d : {cfg.back_up_distance, 0.45, 0.3, 0.15}) {
         sim::Vec2 c = pos + d * back;
-        // The end keeps the wall margin that every other sub-goal keeps: a reverse that ends
-        // at bare radius has no room for the tracker's overshoot and touches the wall.
-        bool clear = walls.point_free(c, keep) && walls.segment_free(pos, c, radius);
+        bool clear = reachable(c);
         double t = d / std::max(g.speed, 0.05);
         for (const auto& p : r.people)
           if ((p.at(t) - c).norm() < radius + p.radius + 0.1) clear = false;

@@ -935,11 +935,10 @@ StageResult train_sft(const TrainConfig& c, const RunOptions& o) {
         // Asked alone, the question opens the prompt: the image and the observation go first.
         if (t.question.find(kImageTag) == std::string::npos)
           t.question = std::string(kImageTag) + "\n" + (d.observation.empty() ? "" : d.observation + "\n") + t.question;
-        const int n = action && repeats.count(t.answer) ? repeats.at(t.answer) : 1;
-        for (int k = 0; k < n; ++k) {
-          texts.push_back(encode({t}));
-          images.push_back(d.image);
-        }
+        const auto repeat = action ? repeats.find(t.answer) : repeats.end();
+        const int n = repeat == repeats.end() ? 1 : repeat->second;
+        texts.insert(texts.end(), n, encode({t}));
+        images.insert(images.end(), n, d.image);
       }
     }
   }
