@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <set>
 #include <sstream>
 
@@ -23,6 +24,10 @@ struct WallQuery {
     if (route) return route->disc_free(p, radius);
     if (!map) return true;
     return sim::distance_to_map(p, *map) >= radius && !sim::inside_obstacle(p, *map);
+  }
+  double distance(sim::Vec2 p) const {
+    if (route) return route->wall_distance(p);
+    return map ? sim::distance_to_map(p, *map) : std::numeric_limits<double>::infinity();
   }
   bool segment_free(sim::Vec2 a, sim::Vec2 b, double radius) const {
     if (route) return route->segment_free(a, b, radius);
@@ -123,11 +128,13 @@ ManeuverGoal shape_maneuver(const PlanRequest& r, const RouteField* route,
     g.heading = heading;
     g.tolerance = tolerance;
   };
-  // A sub-goal the robot can drive straight to: it keeps the wall margin, and the way there
-  // clears the walls (a reverse that ended at bare radius left no room for the tracker's
-  // overshoot and touched the wall).
+  // A sub-goal the robot can drive straight to: it keeps the wall margin, and so does the way
+  // there, except where the robot already stands closer (then it may not get closer still).
+  // Bare radius left no room for the tracker: a reverse that ended 2 cm from a wall, or whose
+  // way grazed a corner at 0.30 m, touched it (narrow_hallway, robot_crowding).
+  const double way_clearance = std::clamp(walls.distance(pos) - 0.01, radius, keep);
   auto reachable = [&](sim::Vec2 c) {
-    return walls.point_free(c, keep) && walls.segment_free(pos, c, radius);
+    return walls.point_free(c, keep) && walls.segment_free(pos, c, way_clearance);
   };
   double dir_angle = std::atan2(dir.y(), dir.x());
   double goal_tol = ahead_is_goal ? std::max(0.05, 0.5 * r.goal_radius) : 0.25;

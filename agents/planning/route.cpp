@@ -266,7 +266,14 @@ sim::Vec2 RouteField::lookahead(sim::Vec2 p, double distance) const {
         next = n;
       }
     }
-    if (next < 0) return travelled + (goal_ - centre(cell)).norm() <= distance ? goal_ : result();
+    if (next < 0) {
+      // At the goal's cell. The goal itself only if p sees it, by the clearance the goal's own
+      // walls leave (the first check above failed at r): elsewhere its straight line cut a
+      // door jamb, every forward rollout hit it, and the oracle stood at entering_elevator's
+      // door until the time limit.
+      bool goal_in_sight = segment_free(p, goal_, std::max(0.0, std::min(r, wall_distance(goal_) - 0.01)));
+      return goal_in_sight && travelled + (goal_ - centre(cell)).norm() <= distance ? goal_ : result();
+    }
     travelled += (centre(next) - centre(cell)).norm();
     cell = next;
     if (segment_free(p, centre(cell), r)) last_visible = centre(cell);

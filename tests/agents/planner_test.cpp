@@ -29,6 +29,15 @@ sim::StaticMap corridor() {
   return m;
 }
 
+// A map from wall polylines, as a scenario file writes them.
+sim::StaticMap polylines(const std::vector<std::vector<sim::Vec2>>& lines) {
+  sim::StaticMap m;
+  for (const auto& line : lines)
+    for (size_t i = 1; i < line.size(); ++i)
+      m.walls.push_back(wall(line[i - 1].x(), line[i - 1].y(), line[i].x(), line[i].y()));
+  return m;
+}
+
 PlanRequest request(const sim::StaticMap& map, Action action) {
   PlanRequest r;
   r.robot.pose = {1.0, 0.0, 0.0};
@@ -92,6 +101,24 @@ TEST(Route, GoesAroundAWall) {
   EXPECT_TRUE(route.segment_free({2, 1}, next, 0.3));
   EXPECT_NEAR(route.cost_to_go({8, 1}), 0.0, 0.2);  // bilinear between cell centres
   EXPECT_LT(route.cost_to_go({2, 1}) - route.cost_to_go(next), 2.2);
+}
+
+TEST(Route, LookaheadHandsOutTheGoalOnlyInSight) {
+  // entering_elevator: the goal is in the cabin, up and to the right of its 1.1 m door. Below
+  // the door the straight line to the goal cuts the right jamb; the descent reached the goal's
+  // cell within the look-ahead and returned the goal anyway, so every forward rollout of the
+  // oracle hit the jamb and it stood at the door until the time limit.
+  auto m = polylines({{{3.45, 1.5}, {0, 1.5}, {0, -3}, {8, -3}, {8, 1.5}, {4.55, 1.5}},
+                      {{3, 1.5}, {3, 3.5}, {5, 3.5}, {5, 1.5}}});
+  const sim::Vec2 goal{4.5, 2.9};
+  RouteField route(m, goal, 0.35, {{4.0, -2.0}});
+  for (sim::Vec2 p : {sim::Vec2{4.168, 0.969}, sim::Vec2{4.194, 1.047}, sim::Vec2{4.2, 1.07}})
+    for (double distance : {2.24, 3.5}) {  // slow and moderate forward's look-ahead
+      sim::Vec2 q = route.lookahead(p, distance);
+      EXPECT_TRUE(route.segment_free(p, q, 0.3)) << p.transpose() << " -> " << q.transpose();
+    }
+  // In the doorway the goal is in sight, and it is the sub-goal.
+  EXPECT_NEAR((route.lookahead({4.4, 1.9}, 3.5) - goal).norm(), 0.0, 1e-9);
 }
 
 TEST(OmplPlanner, ForwardInAnEmptyCorridorIsStraightAndExact) {
@@ -218,6 +245,31 @@ TEST(OmplPlanner, BackingUpKeepsTheWallMargin) {
   PlanRequest r = request(map, {Maneuver::kBackUp, Speed::kSlow, ""});
   r.robot.pose = {2.0, 0.0, 0.0};
   EXPECT_NEAR(shape_maneuver(r, nullptr, maneuvers).subgoal.x(), 2.0 - maneuvers.back_up_distance, 1e-9);
+}
+
+TEST(OmplPlanner, BackingUpKeepsTheWallMarginAllTheWay) {
+  // narrow_hallway: just inside the hallway, turned right and still turning, the oracle backed
+  // up past the hallway's corner at (3, 0.7). The straight way kept the bare radius (0.35 m),
+  // the tracker's turn bent it, and the robot hit the corner. The way now keeps the margin too.
+  auto map = polylines({{{0, 1.5}, {3, 1.5}, {3, 0.7}, {11, 0.7}, {11, 1.5}, {14, 1.5}},
+                        {{0, -1.5}, {3, -1.5}, {3, -0.7}, {11, -0.7}, {11, -1.5}, {14, -1.5}}});
+  ManeuverConfig maneuvers;
+  const double keep = 0.3 + maneuvers.wall_margin;
+  int reverses = 0;
+  for (sim::Pose2 pose : {sim::Pose2{3.1812, 0.2192, -0.4498}, sim::Pose2{3.0858, 0.2823, -0.5826},
+                          sim::Pose2{2.9537, 0.3693, -0.5826}}) {
+    PlanRequest r = request(map, {Maneuver::kBackUp, Speed::kSlow, ""});
+    r.robot.pose = pose;
+    ManeuverGoal g = shape_maneuver(r, nullptr, maneuvers);
+    if (g.kind != ManeuverGoal::Kind::kReverse) continue;
+    ++reverses;
+    const sim::Vec2 a = pose.position();
+    const double start_clearance = sim::distance_to_map(a, map);
+    for (int i = 0; i <= 100; ++i)
+      EXPECT_GE(sim::distance_to_map(a + (g.subgoal - a) * (i / 100.0), map),
+                std::min(keep, start_clearance - 0.01) - 1e-9) << "from " << a.transpose() << ", " << i << "%";
+  }
+  EXPECT_GE(reverses, 1);  // a short reverse is still allowed
 }
 
 TEST(OmplPlanner, YieldHoldsAndFollowStaysBehind) {
