@@ -222,11 +222,14 @@ TrainConfig parse_train_config(const std::string& yaml, const std::string& name)
   if (root.has("sft")) {
     Node s = root.child("sft");
     s.check_keys({"variant", "epochs", "lr", "warmup", "weight_decay", "batch", "grad_clip",
-                  "max_steps", "lora", "single_turn", "action_weight", "rare_action_power"});
+                  "max_steps", "lora", "single_turn", "action_weight", "rare_action_power", "warm_start"});
     read_number(s, "action_weight", c.sft.action_weight, 0.01, 1000);
     read_number(s, "rare_action_power", c.sft.rare_action_power, 0, 4);
     read_string(s, "variant", c.sft.variant, {"projector", "projector+lora", "projector+lora+vision", "full"});
     read_string(s, "single_turn", c.sft.single_turn, {"none", "action", "all"});
+    read_string(s, "warm_start", c.sft.warm_start);
+    if (!c.sft.warm_start.empty() && c.sft.variant != "full")
+      s.child("warm_start").fail("starts from a full SFT run: set 'sft.variant' to full");
     if (c.sft.rare_action_power > 0 && c.sft.single_turn == "none")
       s.child("rare_action_power").fail("repeats the single-turn action examples: set 'sft.single_turn' to action or all");
     read_optim_fields(s, c.sft.optim);  // the optimiser keys sit directly in the stage block

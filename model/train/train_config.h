@@ -86,6 +86,10 @@ struct SftSettings {
   // (0: once each). The rare actions (stop, turns, follow) are a few percent of the frames and
   // are otherwise never answered.
   double rare_action_power = 0.0;
+  // A finished full SFT run (its folder) to start from instead of the foundations: DAgger's
+  // later rounds fine-tune the previous round's student on the aggregate rather than retrain
+  // it from scratch (scripts/dagger --warm). Empty: the foundations.
+  std::string warm_start;
 };
 
 struct DpoSettings {

@@ -892,12 +892,22 @@ StageResult train_sft(const TrainConfig& c, const RunOptions& o) {
   const auto t0 = Clock::now();
   auto tok = load_our_tokenizer(c);
   const VlmConfig vc = vlm_config(c, *tok);
-  const fs::path foundation = fs::path(c.out) / "foundation";
-  if (!fs::exists(foundation / "done.json"))
-    throw std::invalid_argument("no foundation models in " + foundation.string() + ": run `socnav train foundation` first");
-  auto vlm = std::make_shared<Vlm>(vc, derive_seed(c.seed, "sft/init"));
-  copy_weights(vlm->vision_tower(), (foundation / "vision.safetensors").string());
-  copy_weights(vlm->language_model(), (foundation / "lm.safetensors").string());
+  std::shared_ptr<Vlm> vlm;
+  if (!s.warm_start.empty()) {
+    // A warm start: every weight from a finished full SFT run (a DAgger round's student).
+    if (!fs::exists(fs::path(s.warm_start) / "done.json"))
+      throw std::invalid_argument("sft.warm_start: no finished SFT run in " + s.warm_start);
+    vlm = Vlm::load(s.warm_start);
+    if (vlm->config().lm.vocab_size != vc.lm.vocab_size || vlm->config().image_tokens() != vc.image_tokens())
+      throw std::invalid_argument("sft.warm_start: " + s.warm_start + " has another tokenizer or image size than " + c.source);
+  } else {
+    const fs::path foundation = fs::path(c.out) / "foundation";
+    if (!fs::exists(foundation / "done.json"))
+      throw std::invalid_argument("no foundation models in " + foundation.string() + ": run `socnav train foundation` first");
+    vlm = std::make_shared<Vlm>(vc, derive_seed(c.seed, "sft/init"));
+    copy_weights(vlm->vision_tower(), (foundation / "vision.safetensors").string());
+    copy_weights(vlm->language_model(), (foundation / "lm.safetensors").string());
+  }
   // projector | projector+lora | projector+lora+vision (the paper's Table 1) | full: vision,
   // projector and every LM weight (no adapter: at these sizes LoRA's alpha / r = 0.25 scaling
   // only slows the LM down).
@@ -975,6 +985,7 @@ StageResult train_sft(const TrainConfig& c, const RunOptions& o) {
   settings["single_turn"] = s.single_turn;
   settings["action_weight"] = s.action_weight;
   settings["rare_action_power"] = s.rare_action_power;
+  settings["warm_start"] = s.warm_start;
   settings["examples"] = texts.size();
   return finish_vlm_stage("sft", c, dir, *vlm, lr, t0, settings);
 }

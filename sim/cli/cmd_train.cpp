@@ -19,6 +19,7 @@ struct TrainArgs {
   std::string variant;
   std::string loss;
   std::string init;
+  std::string warm_start;
   std::string out;
   std::string data;
   long max_steps = 0;
@@ -49,6 +50,10 @@ int run(const TrainArgs& a) {
     c.dpo.loss = a.loss;
   }
   if (!a.init.empty()) c.dpo.init = a.init;
+  if (!a.warm_start.empty()) {
+    if (c.sft.variant != "full") throw UsageError("--warm-start needs the full SFT variant");
+    c.sft.warm_start = a.warm_start;
+  }
   if (!a.out.empty()) c.out = a.out;
   if (!a.data.empty()) c.data = a.data;
   model::train::RunOptions o;
@@ -81,6 +86,8 @@ CommandRegistrar reg("train", [](CLI::App& app) -> std::function<int()> {
   cmd->add_option("--variant", args->variant, "SFT variant: projector, projector+lora, projector+lora+vision, full");
   cmd->add_option("--loss", args->loss, "DPO loss: paper (reference-free) or standard (frozen reference)");
   cmd->add_option("--init", args->init, "DPO: the SFT run to start from (folder under out)");
+  cmd->add_option("--warm-start", args->warm_start,
+                  "SFT: start from this finished full SFT run (a folder) instead of the foundations");
   cmd->add_option("--out", args->out, "Work folder (default: the config's out)");
   cmd->add_option("--data", args->data, "Dataset folder (default: the config's data)");
   cmd->add_option("--max-steps", args->max_steps, "Stop every stage after N steps (smoke runs)")

@@ -4,6 +4,7 @@
 
 #include <cerrno>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <stdexcept>
@@ -52,6 +53,12 @@ void hand_off_to_model() {
   if (argv.empty()) throw std::runtime_error("hand_off_to_model: remember_argv() was not called");
   argv[0] = const_cast<char*>(path.c_str());
   argv.push_back(nullptr);
+  // libtorch's OpenMP workers spin for a while after each parallel region, and OpenBLAS's own
+  // pool then competes with them for the cores: on 2 cores an SFT step spent most of its time
+  // spinning (perf: libgomp and sched_yield about 70 % of samples) and took 2.3x as long.
+  // libgomp reads the policy only at start-up, so it is set here, for the model process; a
+  // value the user set stays. Results are the same bytes either way.
+  setenv("OMP_WAIT_POLICY", "PASSIVE", /*overwrite=*/0);
   std::fflush(nullptr);  // nothing buffered may be lost or printed twice
   execv(path.c_str(), argv.data());
   // Only returns on failure.

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -214,6 +215,52 @@ TEST(SmokeTraining, ResumedRunEqualsUninterrupted) {
   for (const auto& d : {a, b}) fs::remove_all(d);
 }
 
+// An f16 safetensors file's bytes with -0 written as +0: a weight without gradient (a key bias
+// under softmax) steps by -lr * 0 and turns -0 into +0, which is the same weight.
+std::string f16_weights(const fs::path& file) {
+  std::string b = slurp(file);
+  std::uint64_t header = 0;
+  std::memcpy(&header, b.data(), sizeof header);  // little-endian, as the format says
+  for (size_t i = 8 + header; i + 1 < b.size(); i += 2)
+    if (static_cast<unsigned char>(b[i]) == 0x00 && static_cast<unsigned char>(b[i + 1]) == 0x80) b[i + 1] = 0;
+  return b;
+}
+
+TEST(SmokeTraining, WarmStartBeginsFromTheGivenRun) {
+  // DAgger's warm rounds: SFT starts from a finished run's weights, not the foundations. With
+  // the learning rate at 0 nothing moves, so the warm run saves its source's weights.
+  const fs::path out = fs::path(::testing::TempDir()) / "socnav_smoke_warm";
+  fs::remove_all(out);
+  TrainConfig c = smoke_config(out.string());
+  c.sft.variant = "full";
+  train_tokenizer(c, quiet());
+  train_foundation(c, quiet());
+  ASSERT_TRUE(train_sft(c, quiet()).complete);
+  auto still = [&](const std::string& name, const std::string& warm_start) {
+    TrainConfig w = smoke_config((out / name).string());
+    w.sft.variant = "full";
+    w.sft.optim.lr = 0;
+    w.sft.warm_start = warm_start;
+    fs::create_directories(out / name);
+    fs::create_directory_symlink(out / "tokenizer", out / name / "tokenizer");
+    fs::create_directory_symlink(out / "foundation", out / name / "foundation");
+    EXPECT_EQ(train_sft(w, quiet()).steps, 3);
+    return f16_weights(out / name / "sft-full" / "model.safetensors");
+  };
+  const std::string source = f16_weights(out / "sft-full" / "model.safetensors");
+  EXPECT_TRUE(still("warm", (out / "sft-full").string()) == source);
+  EXPECT_TRUE(still("cold", "") != source);  // from the foundations: another projector
+  // done.json records where it started.
+  EXPECT_NE(slurp(out / "warm" / "sft-full" / "done.json").find((out / "sft-full").string()), std::string::npos);
+  TrainConfig missing = smoke_config((out / "warm").string());
+  missing.sft.variant = "full";
+  missing.sft.warm_start = (out / "nothing").string();
+  RunOptions again = quiet();
+  again.restart = true;
+  EXPECT_THROW(train_sft(missing, again), std::invalid_argument);
+  fs::remove_all(out);
+}
+
 TEST(SmokeTraining, FactsObjectiveActionWeightAndObservationReachTheCheckpoint) {
   const fs::path out = fs::path(::testing::TempDir()) / "socnav_smoke_facts";
   fs::remove_all(out);
@@ -397,6 +444,8 @@ TEST(TrainConfigFile, BadConfigsNameTheKey) {
   expect_error(head + "sft: {rare_action_power: 0.5}\n", "set 'sft.single_turn'");  // nothing to repeat
   EXPECT_EQ(parse_train_config(head + "sft: {single_turn: action, rare_action_power: 0.5}\n", "t.yaml")
                 .sft.rare_action_power, 0.5);
+  expect_error(head + "sft: {warm_start: out/r1/sft-full}\n", "set 'sft.variant' to full");
+  EXPECT_EQ(parse_train_config(head + "sft: {variant: full, warm_start: r1}\n", "t.yaml").sft.warm_start, "r1");
   expect_error("format: socnav/train@1\ndata: [d\n", "t.yaml:");
   expect_error(head + "model: " + std::string(3000, '[') + "\n", "t.yaml:");  // too deep
   expect_error(head + "model: " + std::string(70, '[') + "\n", "nested deeper than 64 levels");
