@@ -22,12 +22,12 @@
 // heads along it instead (the planner plans round them); pursuit turns on the spot when aimed
 // more than 0.6 rad off, as the planner's paths do.
 //
-// What it can and cannot do (canonical suite, 25 x 10 seeds: success 0.920, collision 0.044,
-// was 0.816 / 0.036; seeds 101-106: 0.887 / 0.047, was 0.780 / 0.053; docs/planning.md,
-// "Oracle"): it passes, crosses, follows, enters doors, turns blind corners, leaves a group and
-// gets past a person standing in a corridor; it still cannot get out of a ring of curious people
-// quickly (2/10: constant-velocity predictions read their approach as a collision course, so it
-// backs off), and crowd_navigation's wandering people walk into it while it stands (2/10).
+// What it can and cannot do (canonical suite, 25 x 10 seeds: success 0.928, collision 0.044,
+// was 0.816 / 0.036; docs/planning.md, "Oracle", per scenario): it passes, crosses, follows,
+// enters doors and lifts, turns blind corners, leaves a group and gets past a person standing in
+// a corridor; it still cannot get out of a ring of curious people quickly (3/10:
+// constant-velocity predictions read their approach as a collision course, so it backs off),
+// and crowd_navigation's wandering people walk into it while it stands (2/10).
 #include <memory>
 
 #include "agents/policies/policy.h"
