@@ -88,7 +88,7 @@ struct SftSettings {
   double rare_action_power = 0.0;
   // A finished full SFT run (its folder) to start from instead of the foundations: DAgger's
   // later rounds fine-tune the previous round's student on the aggregate rather than retrain
-  // it from scratch (scripts/dagger --warm). Empty: the foundations.
+  // it from scratch (DAGGER_WARM_STEPS in scripts/dagger). Empty: the foundations.
   std::string warm_start;
 };
 
