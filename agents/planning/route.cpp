@@ -314,4 +314,49 @@ bool RouteField::segment_free(sim::Vec2 a, sim::Vec2 b, double radius) const {
   return true;
 }
 
+RouteBlockers standing_blockers(const sim::Snapshot& snap, const std::vector<bool>& seen) {
+  constexpr double kBlockerReach = 6.0;    // m, only blockers this near the robot
+  constexpr double kBlockerMargin = 0.15;  // m, surface gap the people-aware route keeps
+  constexpr double kPlannerMargin = 0.10;  // m, the OMPL planner's standing_margin
+  RouteBlockers out;
+  const sim::Vec2 here = snap.robot.pose.position();
+  struct GroupSum { sim::Vec2 sum{0, 0}; int n = 0; bool standing = true; };
+  std::vector<GroupSum> groups;
+  for (size_t i = 0; i < snap.people.size(); ++i) {
+    const auto& p = snap.people[i];
+    if (!p.active || !seen[i]) continue;
+    double radius = i < snap.attributes.size() ? snap.attributes[i].radius : 0.25;
+    bool standing = p.velocity.norm() < kStandingSpeed;
+    if (p.group >= 0) {
+      if (static_cast<int>(groups.size()) <= p.group) groups.resize(p.group + 1);
+      groups[p.group].sum += p.position;
+      groups[p.group].n++;
+      groups[p.group].standing = groups[p.group].standing && standing;
+    }
+    if (standing && (p.position - here).norm() < kBlockerReach) {
+      out.soft.push_back({p.position, snap.robot.radius + radius + kBlockerMargin});
+      out.hard.push_back({p.position, snap.robot.radius + radius + kPlannerMargin});
+    }
+  }
+  for (size_t gi = 0; gi < groups.size(); ++gi) {
+    const GroupSum& gs = groups[gi];
+    if (gs.n < 2 || !gs.standing) continue;
+    sim::Vec2 centre = gs.sum / gs.n;
+    if ((centre - here).norm() > kBlockerReach) continue;
+    double spread = 0;
+    for (size_t i = 0; i < snap.people.size(); ++i)
+      if (snap.people[i].active && seen[i] && snap.people[i].group == static_cast<int>(gi))
+        spread += (snap.people[i].position - centre).norm() / gs.n;
+    double r = spread - snap.robot.radius;  // the o-space, short of where a member stands
+    if (r > 0.2) out.soft.push_back({centre, r});
+  }
+  return out;
+}
+
+std::unique_ptr<RouteField> people_aware_route(const RouteField& base, const RouteBlockers& blockers,
+                                               sim::Vec2 robot) {
+  if (blockers.soft.empty()) return nullptr;
+  return std::make_unique<RouteField>(base, blockers.soft, robot, kPeopleAwareWindow);
+}
+
 }  // namespace socnav::agents

@@ -4,6 +4,7 @@
 // "Forward" means along this route; the oracle measures progress with it. Built once per
 // (map, goal, clearance) and read-only afterwards, so one field can serve many decisions.
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "sim/core/map.h"
@@ -66,5 +67,21 @@ class RouteField {
   int start_ = -1;            // the cell Dijkstra starts from (the goal's), -1 none
   std::vector<Disc> discs_;   // extra obstacles of a people-aware copy (empty otherwise)
 };
+
+// The standing people a people-aware route goes round (docs/planning.md, "Oracle"): each
+// standing (slower than kStandingSpeed) person of `seen` within kBlockerReach of the robot, and
+// the o-space of a standing group of them. `soft` keeps the route's margin, `hard` the planner's
+// (a rollout heading for a sub-goal behind a hard disc detours as the planner would).
+inline constexpr double kStandingSpeed = 0.3;  // m/s
+struct RouteBlockers {
+  std::vector<RouteField::Disc> soft, hard;
+};
+RouteBlockers standing_blockers(const sim::Snapshot& snapshot, const std::vector<bool>& seen);
+
+// The people-aware copy of `base` round `blockers.soft` (re-solved in the square of half-size
+// kPeopleAwareWindow round the robot); nullptr when there is no blocker, so `base` serves.
+inline constexpr double kPeopleAwareWindow = 6.0;  // m
+std::unique_ptr<RouteField> people_aware_route(const RouteField& base, const RouteBlockers& blockers,
+                                               sim::Vec2 robot);
 
 }  // namespace socnav::agents

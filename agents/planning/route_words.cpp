@@ -21,8 +21,8 @@ std::string join(const std::vector<std::string>& items) {
 }  // namespace
 
 const std::vector<std::string>& observation_kinds() {
-  static const std::vector<std::string> kKinds = {kObservationRoute, kObservationSpeed,
-                                                  kObservationPeople};
+  static const std::vector<std::string> kKinds = {kObservationRoute, kObservationRouteAroundPeople,
+                                                  kObservationSpeed, kObservationPeople};
   return kKinds;
 }
 
@@ -35,6 +35,10 @@ void check_observation_kinds(const std::vector<std::string>& kinds) {
         kinds.begin() + static_cast<long>(i))
       throw std::invalid_argument("observation '" + kinds[i] + "' is listed twice");
   }
+  if (std::find(kinds.begin(), kinds.end(), kObservationRoute) != kinds.end() &&
+      std::find(kinds.begin(), kinds.end(), kObservationRouteAroundPeople) != kinds.end())
+    throw std::invalid_argument(std::string("observations '") + kObservationRoute + "' and '" +
+                                kObservationRouteAroundPeople + "' exclude each other (one route)");
 }
 
 RouteField robot_route_field(const scenarios::Scenario& s, double robot_radius) {
@@ -120,6 +124,12 @@ std::string observation_text(const std::vector<std::string>& kinds, const RouteF
   for (const auto& kind : observation_kinds()) {
     if (std::find(kinds.begin(), kinds.end(), kind) == kinds.end()) continue;
     if (kind == kObservationRoute) add(route_sentence(route, snapshot.robot.pose));
+    if (kind == kObservationRouteAroundPeople) {
+      const RouteBlockers seen_blockers =
+          standing_blockers(snapshot, visible_mask(snapshot, scenario));
+      const auto aware = people_aware_route(route, seen_blockers, snapshot.robot.pose.position());
+      add(route_sentence(aware ? *aware : route, snapshot.robot.pose));
+    }
     if (kind == kObservationSpeed) add(speed_sentence(snapshot.robot.v));
     if (kind == kObservationPeople) add(people_sentence(snapshot, scenario));
   }

@@ -5,6 +5,10 @@
 // the esocialnav policy both write the same sentences from the same route field:
 //
 //   route: "The goal is 12 m away along the route, which leads 30 degrees to the left."
+//   route_around_people: the same sentence, measured on the route round the standing people
+//            and standing groups the camera shows (the oracle's people-aware route, from what
+//            the robot sees): where a group blocks the way, "the route" leads round it.
+//            Instead of `route`, not beside it.
 //   speed: "The robot is moving at 0.6 m/s."
 //   people: "A person 3 m ahead on the left is walking toward the robot. A person 5 m ahead is
 //            standing."  (the nearest kMaxPeopleSaid people the camera shows, and how they move:
@@ -22,13 +26,15 @@
 namespace socnav::agents {
 
 inline constexpr const char* kObservationRoute = "route";
+inline constexpr const char* kObservationRouteAroundPeople = "route_around_people";
 inline constexpr const char* kObservationSpeed = "speed";
 inline constexpr const char* kObservationPeople = "people";
 inline constexpr int kMaxPeopleSaid = 3;
 
 // Every known observation kind, in the order their sentences are written.
 const std::vector<std::string>& observation_kinds();
-// Throws std::invalid_argument naming the known kinds for an unknown or repeated kind.
+// Throws std::invalid_argument naming the known kinds for an unknown or repeated kind, or for
+// both route kinds at once.
 void check_observation_kinds(const std::vector<std::string>& kinds);
 
 // The route field the sentences are measured on (the oracle's: clearance = radius + 5 cm).

@@ -27,7 +27,7 @@ class EsocialnavPolicy : public Policy {
   EsocialnavPolicy(const scenarios::PolicySpec& spec, const PolicyOptions& options) {
     const auto& p = spec.params;
     p.check_keys({"model", "dialog", "question", "max_new_tokens", "budget_s", "temperature",
-                  "top_p", "threads", "task_prompt"});
+                  "top_p", "threads", "task_prompt", "observation"});
     std::string question = p.string("question", kActionQuestion);
     questions_ = {question};
     if (const auto* dialog = p.find("dialog")) {
@@ -75,6 +75,19 @@ class EsocialnavPolicy : public Policy {
       throw InputError({dir + "/config.json", 0, 0},
                        std::string("socnav_prompt_observation: ") + e.what());
     }
+    observation_ = model_->prompt_observation();
+    // `observation: [kinds]` replaces the checkpoint's sentences (an ablation: what the model
+    // does when told something else; [] is the image-only prompt).
+    if (const auto* o = p.find("observation")) {
+      if (!o->is_list()) o->fail("expected a list of observation kinds, e.g. [route, speed]");
+      observation_.clear();
+      for (const auto& k : o->list) observation_.push_back(k.as_string());
+      try {
+        check_observation_kinds(observation_);
+      } catch (const std::invalid_argument& e) {
+        o->fail(e.what());
+      }
+    }
   }
 
   std::string name() const override { return "esocialnav"; }
@@ -117,7 +130,7 @@ class EsocialnavPolicy : public Policy {
   // The questions of this decision: a model trained with observation sentences gets them
   // before its first question, exactly as the dataset wrote them.
   std::vector<std::string> prompt(const Observation& obs) {
-    const std::vector<std::string>& kinds = model_->prompt_observation();
+    const std::vector<std::string>& kinds = observation_;
     if (kinds.empty()) return questions_;
     if (!route_) route_ = std::make_unique<RouteField>(
                      robot_route_field(obs.scenario, obs.snapshot.robot.radius));
@@ -128,6 +141,7 @@ class EsocialnavPolicy : public Policy {
 
   std::unique_ptr<model::EsocialnavModel> model_;
   std::unique_ptr<RouteField> route_;  // built at the first decision (the scenario's map)
+  std::vector<std::string> observation_;  // the kinds of sentence each prompt opens with
   std::vector<std::string> questions_;
   size_t action_turn_ = 0;
   model::GenerationOptions generation_;

@@ -37,12 +37,7 @@ const std::vector<Candidate>& candidates() {
   return kCandidates;
 }
 
-// People-aware route (docs/planning.md, "Oracle"): people slower than this count as obstacles.
-constexpr double kStandingSpeed = 0.3;  // m/s
-constexpr double kBlockerReach = 6.0;   // m, only blockers this near the robot
-constexpr double kBlockerMargin = 0.15; // m, surface gap the people-aware route keeps
-constexpr double kPlannerMargin = 0.10; // m, the OMPL planner's standing_margin
-constexpr double kWindow = 6.0;         // m, half-size of the re-solved square
+// People-aware route (docs/planning.md, "Oracle"; standing_blockers in route.h).
 constexpr double kDetourLook = 1.5;     // m, look-ahead of a detour round a blocker
 
 // Pursuit speed at heading error `err`: like the planner's paths, which turn on the spot
@@ -236,41 +231,11 @@ OracleChoice OracleScorer::choose(const sim::Snapshot& snap, const scenarios::Sc
 
   // The people-aware route: standing (slow) people near the robot, and the o-space of a group
   // of them, are blocked discs, so "progress" goes round them.
-  std::vector<RouteField::Disc> discs, hard;
-  const sim::Vec2 here = snap.robot.pose.position();
-  struct GroupSum { sim::Vec2 sum{0, 0}; int n = 0; bool standing = true; };
-  std::vector<GroupSum> groups;
-  for (size_t i = 0; i < snap.people.size(); ++i) {
-    const auto& p = snap.people[i];
-    if (!p.active || !seen[i]) continue;
-    double radius = i < snap.attributes.size() ? snap.attributes[i].radius : 0.25;
-    int group = p.group;
-    bool standing = p.velocity.norm() < kStandingSpeed;
-    if (group >= 0) {
-      if (static_cast<int>(groups.size()) <= group) groups.resize(group + 1);
-      groups[group].sum += p.position;
-      groups[group].n++;
-      groups[group].standing = groups[group].standing && standing;
-    }
-    if (standing && (p.position - here).norm() < kBlockerReach) {
-      discs.push_back({p.position, snap.robot.radius + radius + kBlockerMargin});
-      hard.push_back({p.position, snap.robot.radius + radius + kPlannerMargin});
-    }
-  }
-  for (size_t gi = 0; gi < groups.size(); ++gi) {
-    const GroupSum& gs = groups[gi];
-    if (gs.n < 2 || !gs.standing) continue;
-    sim::Vec2 centre = gs.sum / gs.n;
-    if ((centre - here).norm() > kBlockerReach) continue;
-    double spread = 0;
-    for (size_t i = 0; i < snap.people.size(); ++i)
-      if (snap.people[i].active && seen[i] && snap.people[i].group == static_cast<int>(gi))
-        spread += (snap.people[i].position - centre).norm() / gs.n;
-    double r = spread - snap.robot.radius;  // the o-space, short of where a member stands
-    if (r > 0.2) discs.push_back({centre, r});
-  }
-  std::unique_ptr<RouteField> aware_owned;
-  if (!discs.empty()) aware_owned = std::make_unique<RouteField>(route, discs, here, kWindow);
+  const RouteBlockers blockers = standing_blockers(snap, seen);
+  const std::vector<RouteField::Disc>& discs = blockers.soft;
+  const std::vector<RouteField::Disc>& hard = blockers.hard;
+  std::unique_ptr<RouteField> aware_owned =
+      people_aware_route(route, blockers, snap.robot.pose.position());
   const RouteField& aware = aware_owned ? *aware_owned : route;
 
   OracleChoice out;

@@ -15,7 +15,8 @@ namespace socnav::model::train {
 
 // The observation kinds a model may be trained with: agents/planning/route_words.h's
 // observation_kinds(), which model/ cannot include (tests/train checks they agree).
-inline constexpr const char* kTrainObservationKinds[] = {"route", "speed", "people"};
+inline constexpr const char* kTrainObservationKinds[] = {"route", "route_around_people", "speed",
+                                                        "people"};
 
 struct OptimConfig {
   int epochs = 1;

@@ -78,7 +78,9 @@ TEST(RouteWords, SpeedAndKinds) {
   EXPECT_EQ(observation_text({"people"}, route, snap, scenario), "Nobody is in view.");
   EXPECT_THROW(check_observation_kinds({"route", "smell"}), std::invalid_argument);
   EXPECT_THROW(check_observation_kinds({"route", "route"}), std::invalid_argument);
-  EXPECT_NO_THROW(check_observation_kinds(observation_kinds()));
+  EXPECT_THROW(check_observation_kinds({"route", "route_around_people"}), std::invalid_argument);
+  EXPECT_NO_THROW(check_observation_kinds({"route", "speed", "people"}));
+  EXPECT_NO_THROW(check_observation_kinds({"route_around_people", "speed", "people"}));
   // The trainer's copy of the list (model/ cannot include agents/) is the same.
   EXPECT_EQ(observation_kinds(), std::vector<std::string>(std::begin(model::train::kTrainObservationKinds),
                                                           std::end(model::train::kTrainObservationKinds)));
@@ -121,6 +123,34 @@ TEST(RouteWords, PeopleSayWhereTheVisiblePeopleAreAndHowTheyMove) {
   size_t said = 0;
   for (size_t at = many.find("A person"); at != std::string::npos; at = many.find("A person", at + 1)) ++said;
   EXPECT_EQ(said, static_cast<size_t>(kMaxPeopleSaid)) << many;
+}
+
+// route_around_people: the route sentence measured round the standing group the camera shows.
+// With the group in view the route leads round it; out of view (the robot facing away), or
+// walking on, the sentence is the plain route's.
+TEST(RouteWords, RouteAroundPeopleLeadsRoundAStandingGroupInView) {
+  scenarios::Scenario scenario;  // open floor, goal 8 m east, a group of three standing on the way
+  scenario.robot.goal = {8, 0};
+  const RouteField route(scenario.map, scenario.robot.goal, 0.35, {{0, 0}});
+  sim::Snapshot snap;
+  snap.robot.pose = {0, 0, 0};
+  snap.robot.radius = 0.3;
+  for (sim::Vec2 at : {sim::Vec2{4, 0.8}, sim::Vec2{4, -0.8}, sim::Vec2{5.2, 0}}) {
+    snap.people.push_back(walker(static_cast<int>(snap.people.size()), at, {0, 0}));
+    snap.people.back().group = 0;
+    snap.attributes.push_back({});
+  }
+  const std::string plain = observation_text({"route"}, route, snap, scenario);
+  const std::string around = observation_text({"route_around_people"}, route, snap, scenario);
+  EXPECT_EQ(plain, "The goal is 8 m away along the route, which leads straight ahead.");
+  EXPECT_NE(around.find("degrees to the"), std::string::npos) << around;
+
+  snap.robot.pose = {0, 0, M_PI};  // facing away: the group is out of view
+  EXPECT_EQ(observation_text({"route_around_people"}, route, snap, scenario),
+            observation_text({"route"}, route, snap, scenario));
+  snap.robot.pose = {0, 0, 0};
+  for (auto& p : snap.people) p.velocity = {0, 1.0};  // walking on: nothing to go round
+  EXPECT_EQ(observation_text({"route_around_people"}, route, snap, scenario), plain);
 }
 
 }  // namespace

@@ -139,5 +139,36 @@ TEST(EsocialnavPolicy, MissingModelFolderIsOneClearError) {
   EXPECT_THROW(agents::make_policy("esocialnav", spec, f.scenario, options), InputError);
 }
 
+// `observation: [kinds]` replaces the checkpoint's sentences: an unknown kind, or both routes,
+// is one error at the key; the checkpoint's own kinds, written out, decide as the default does.
+TEST(EsocialnavPolicy, ObservationOverrideIsCheckedAndReachesThePrompt) {
+  Fixture f;
+  f.scenario.robot.goal = {6, 0};
+  scenarios::PolicySpec spec;
+  spec.name = "esocialnav";
+  agents::PolicyOptions options;  // the embedded default (trained with [route, speed])
+  for (const char* bad : {"observation: [smell]\n", "observation: [route, route_around_people]\n",
+                          "observation: route\n"}) {
+    spec.params = scenarios::parse_yaml(bad, "inline.yaml");
+    try {
+      agents::make_policy("esocialnav", spec, f.scenario, options);
+      ADD_FAILURE() << "expected an InputError for " << bad;
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.where().file, "inline.yaml") << e.what();
+      EXPECT_EQ(e.where().line, 1) << e.what();
+    }
+  }
+  const Image im = frame();
+  auto decide = [&](const char* params) {
+    spec.params = scenarios::parse_yaml(params, "inline.yaml");
+    return agents::make_policy("esocialnav", spec, f.scenario, options)
+        ->decide({f.snapshot, f.scenario, &im}).text;
+  };
+  const std::string checkpoint = decide("{}");
+  EXPECT_EQ(decide("observation: [route, speed]\n"), checkpoint);
+  // Nobody stands in the way: the route round people is the route.
+  EXPECT_EQ(decide("observation: [route_around_people, speed]\n"), checkpoint);
+}
+
 }  // namespace
 }  // namespace socnav
