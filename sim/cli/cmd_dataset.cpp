@@ -128,8 +128,8 @@ CommandRegistrar reg("dataset", [](CLI::App& app) -> std::function<int()> {
   cmd->add_flag("--append", o.append,
                 "Add --samples train frames to the earlier export in --out (DAgger rounds)");
   cmd->add_option("--observation", o.observation,
-                  "Sentences before the first question: route, speed (comma-separated; "
-                  "default none: the image alone)")
+                  "Sentences before the first question: route or route_around_people, speed, "
+                  "people (comma-separated; default none: the image alone)")
       ->delimiter(',');
   return [args] { return run(*args); };
 });
