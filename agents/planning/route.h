@@ -69,7 +69,7 @@ class RouteField {
 };
 
 // The standing people a people-aware route goes round (docs/planning.md, "Oracle"): each
-// standing (slower than kStandingSpeed) person of `seen` within kBlockerReach of the robot, and
+// standing (slower than kStandingSpeed) person of `seen` within 6 m of the robot, and
 // the o-space of a standing group of them. `soft` keeps the route's margin, `hard` the planner's
 // (a rollout heading for a sub-goal behind a hard disc detours as the planner would).
 inline constexpr double kStandingSpeed = 0.3;  // m/s
