@@ -41,6 +41,20 @@ void check_observation_kinds(const std::vector<std::string>& kinds) {
                                 kObservationRouteAroundPeople + "' exclude each other (one route)");
 }
 
+std::optional<std::vector<std::string>> observation_key(const scenarios::Value& params) {
+  const scenarios::Value* list = params.find("observation");
+  if (!list) return std::nullopt;
+  if (!list->is_list()) list->fail("expected a list of observation kinds, e.g. [route, speed]");
+  std::vector<std::string> kinds;
+  for (const auto& kind : list->list) kinds.push_back(kind.as_string());
+  try {
+    check_observation_kinds(kinds);
+  } catch (const std::invalid_argument& e) {
+    list->fail(e.what());
+  }
+  return kinds;
+}
+
 RouteField robot_route_field(const scenarios::Scenario& s, double robot_radius) {
   return RouteField(s.map, s.robot.goal, robot_radius + 0.05,
                     std::vector<sim::Vec2>{s.robot.start.position()});
@@ -74,7 +88,6 @@ std::string speed_sentence(double v) {
 }
 
 std::string people_sentence(const sim::Snapshot& snapshot, const scenarios::Scenario& scenario) {
-  constexpr double kStanding = 0.3;     // m/s, slower is "standing"
   constexpr double kStraight = 0.7;     // |cos| of the walking direction to the line of sight
   constexpr double kAheadAngle = 0.26;  // rad (15 degrees): "ahead" rather than "ahead on a side"
   const sim::Pose2& pose = snapshot.robot.pose;
@@ -102,7 +115,7 @@ std::string people_sentence(const sim::Snapshot& snapshot, const scenarios::Scen
                                              : (bearing > 0 ? " ahead on the left" : " ahead on the right");
     std::string motion;
     const double speed = p.velocity.norm();
-    if (speed < kStanding) {
+    if (speed < kStandingSpeed) {
       motion = "standing";
     } else {
       const double towards = -p.velocity.dot(rel) / (speed * std::max(1e-6, rel.norm()));

@@ -16,6 +16,7 @@
 //
 // Angles are rounded to 10 degrees and distances to metres, so the words stay a small
 // vocabulary. Deterministic: same route and state, same text.
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -36,6 +37,9 @@ const std::vector<std::string>& observation_kinds();
 // Throws std::invalid_argument naming the known kinds for an unknown or repeated kind, or for
 // both route kinds at once.
 void check_observation_kinds(const std::vector<std::string>& kinds);
+// A policy's `observation: [kinds]` key, checked (an InputError at the key otherwise); nullopt
+// when the policy block has no such key.
+std::optional<std::vector<std::string>> observation_key(const scenarios::Value& params);
 
 // The route field the sentences are measured on (the oracle's: clearance = radius + 5 cm).
 RouteField robot_route_field(const scenarios::Scenario& scenario, double robot_radius);

@@ -75,19 +75,9 @@ class EsocialnavPolicy : public Policy {
       throw InputError({dir + "/config.json", 0, 0},
                        std::string("socnav_prompt_observation: ") + e.what());
     }
-    observation_ = model_->prompt_observation();
     // `observation: [kinds]` replaces the checkpoint's sentences (an ablation: what the model
     // does when told something else; [] is the image-only prompt).
-    if (const auto* o = p.find("observation")) {
-      if (!o->is_list()) o->fail("expected a list of observation kinds, e.g. [route, speed]");
-      observation_.clear();
-      for (const auto& k : o->list) observation_.push_back(k.as_string());
-      try {
-        check_observation_kinds(observation_);
-      } catch (const std::invalid_argument& e) {
-        o->fail(e.what());
-      }
-    }
+    observation_ = observation_key(p).value_or(model_->prompt_observation());
   }
 
   std::string name() const override { return "esocialnav"; }

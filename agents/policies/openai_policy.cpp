@@ -85,17 +85,8 @@ std::unique_ptr<Policy> make_openai_policy(const scenarios::PolicySpec& spec,
   o.temperature = p.number("temperature", o.temperature, 0, 2);
   if (const char* key = std::getenv("SOCNAV_API_KEY")) o.api_key = key;
   std::string question = p.string("question", kActionQuestion);
-  std::vector<std::string> observation;
-  if (const auto* list = p.find("observation")) {
-    if (!list->is_list()) list->fail("expected a list of observation kinds (route, speed)");
-    for (const auto& kind : list->list) observation.push_back(kind.as_string());
-    try {
-      check_observation_kinds(observation);
-    } catch (const std::invalid_argument& e) {
-      list->fail(e.what());
-    }
-  }
-  return std::make_unique<OpenAiPolicy>(o, question, observation);
+  return std::make_unique<OpenAiPolicy>(o, question, observation_key(p).value_or(
+                                                          std::vector<std::string>{}));
 }
 
 }  // namespace socnav::agents

@@ -232,8 +232,6 @@ OracleChoice OracleScorer::choose(const sim::Snapshot& snap, const scenarios::Sc
   // The people-aware route: standing (slow) people near the robot, and the o-space of a group
   // of them, are blocked discs, so "progress" goes round them.
   const RouteBlockers blockers = standing_blockers(snap, seen);
-  const std::vector<RouteField::Disc>& discs = blockers.soft;
-  const std::vector<RouteField::Disc>& hard = blockers.hard;
   std::unique_ptr<RouteField> aware_owned =
       people_aware_route(route, blockers, snap.robot.pose.position());
   const RouteField& aware = aware_owned ? *aware_owned : route;
@@ -244,7 +242,8 @@ OracleChoice OracleScorer::choose(const sim::Snapshot& snap, const scenarios::Sc
     req.action = cand.action;
     ManeuverGoal g = shape_maneuver(req, &route);
     double look = std::clamp(g.speed * req.horizon + 1.0, 1.5, 6.0);  // as shape_maneuver's
-    double score = impl_->rollout(g, snap.robot, lim, look, people, route, aware, !discs.empty(), hard) + cand.prior;
+    double score = impl_->rollout(g, snap.robot, lim, look, people, route, aware,
+                                  aware_owned != nullptr, blockers.hard) + cand.prior;
     out.scores.push_back({cand.action, score});
     best = std::min(best, score);
   }
