@@ -14,11 +14,25 @@
 //   max_new_tokens: 128   budget_s: 0 (no deadline; else a wall-clock budget per decision)
 //   temperature: 0        top_p: 1   (sampling is seeded from the episode seed)
 //   threads: 1            task_prompt: false (prepend the paper's task system prompt)
+//   observation: [kinds]  replaces the checkpoint's observation sentences (docs/model.md)
+//   ensemble: [DIR, ...]  several checkpoints answer each decision and their actions vote
+//                         (vote_on_actions); each member gets its own checkpoint's sentences.
+//                         Timings are the members' sums. Not with --model.
 #include <memory>
+#include <optional>
+#include <vector>
+
+#include "agents/action.h"
 
 #include "agents/policies/policy.h"
 
 namespace socnav::agents {
+
+// The ensemble's decision: the action of a member whose maneuver most members said; among
+// those, one whose maneuver and speed most members said; then the member listed first. Returns
+// that member's index (its answer becomes the decision's text), or nothing when no member's
+// answer parsed (nullopt entries).
+std::optional<size_t> vote_on_actions(const std::vector<std::optional<Action>>& votes);
 
 std::unique_ptr<Policy> make_esocialnav_policy(const scenarios::PolicySpec& spec,
                                                const PolicyOptions& options);

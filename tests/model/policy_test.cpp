@@ -10,6 +10,8 @@
 #include <filesystem>
 
 #include "agents/action.h"
+#include "agents/policies/esocialnav_policy.h"
+#include "model/esocialnav.h"
 #include "model/chat_template.h"
 #include "model/config.h"
 #include "model/tokenizer_trainer.h"
@@ -168,6 +170,53 @@ TEST(EsocialnavPolicy, ObservationOverrideIsCheckedAndReachesThePrompt) {
   EXPECT_EQ(decide("observation: [route, speed]\n"), checkpoint);
   // Nobody stands in the way: the route round people is the route.
   EXPECT_EQ(decide("observation: [route_around_people, speed]\n"), checkpoint);
+}
+
+TEST(EsocialnavPolicy, EnsembleVotesOnTheManeuverThenTheSpeed) {
+  using agents::Maneuver, agents::Speed, agents::vote_on_actions;
+  const agents::Action stop{Maneuver::kStop, Speed::kNone, ""};
+  const agents::Action left_slow{Maneuver::kTurnLeft, Speed::kSlow, ""};
+  const agents::Action left_moderate{Maneuver::kTurnLeft, Speed::kModerate, ""};
+  EXPECT_EQ(vote_on_actions({}), std::nullopt);
+  EXPECT_EQ(vote_on_actions({std::nullopt, std::nullopt}), std::nullopt);
+  EXPECT_EQ(vote_on_actions({std::nullopt, stop}), 1u);
+  EXPECT_EQ(vote_on_actions({stop, left_slow}), 0u);                 // a tie: the first listed
+  EXPECT_EQ(vote_on_actions({stop, left_slow, left_moderate}), 1u);  // turn left, 2 to 1
+  EXPECT_EQ(vote_on_actions({stop, left_slow, left_moderate, left_moderate}), 2u);
+  EXPECT_EQ(vote_on_actions({left_slow, stop, stop, left_moderate}), 1u);  // 2 to 2: listed first
+}
+
+// A two-member ensemble of one checkpoint decides exactly as the checkpoint alone; the key is
+// checked where it is written.
+TEST(EsocialnavPolicy, EnsembleOfOneCheckpointDecidesAsTheCheckpoint) {
+  Fixture f;
+  f.scenario.robot.goal = {6, 0};
+  scenarios::PolicySpec spec;
+  spec.name = "esocialnav";
+  agents::PolicyOptions options;  // the embedded default
+  const Image im = frame();
+  auto decide = [&](const std::string& params) {
+    spec.params = scenarios::parse_yaml(params, "inline.yaml");
+    return agents::make_policy("esocialnav", spec, f.scenario, options)
+        ->decide({f.snapshot, f.scenario, &im});
+  };
+  const std::string dir = model::default_model_dir();
+  const agents::Decision alone = decide("{}");
+  const agents::Decision pair = decide("ensemble: [" + dir + ", " + dir + "]\n");
+  EXPECT_EQ(pair.text, alone.text);
+  EXPECT_EQ(pair.action, alone.action);
+  EXPECT_EQ(pair.timings_ms.at("generated_tokens"), 2 * alone.timings_ms.at("generated_tokens"));
+  const std::vector<std::string> bad_keys = {"ensemble: []\n", "ensemble: " + dir + "\n"};
+  for (const std::string& bad : bad_keys) {
+    try {
+      decide(bad);
+      ADD_FAILURE() << "expected an InputError for " << bad;
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.where().line, 1) << e.what();
+    }
+  }
+  options.model.model_dir = dir;  // --model and an ensemble: which one is meant?
+  EXPECT_THROW(decide("ensemble: [" + dir + "]\n"), InputError);
 }
 
 }  // namespace
