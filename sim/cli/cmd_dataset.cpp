@@ -82,7 +82,14 @@ int run(DatasetArgs& a) {
               "visibility=%s -> %s\n",
               suite.name.c_str(), s.train, s.test, s.episodes, s.dpo_pairs, s.teacher.c_str(),
               s.visibility_source.c_str(), a.options.out_dir.c_str());
-  for (const auto& [action, n] : s.action_counts) std::printf("  %5ld  %s\n", n, action.c_str());
+  // Frames per action, beside the teacher's decisions per action (they differ where
+  // --max-action-share skipped decisions).
+  std::printf("  frames  decisions  action\n");
+  for (const auto& [action, n] : s.decision_action_counts) {
+    const auto frames = s.action_counts.find(action);
+    std::printf("  %6ld  %9ld  %s\n", frames == s.action_counts.end() ? 0L : frames->second, n,
+                action.c_str());
+  }
   return 0;
 }
 

@@ -123,7 +123,8 @@ Json read_earlier_export(const ExportOptions& o, const std::string& teacher, Jso
 // The earlier manifest with the new totals and this export listed under "appended".
 Json appended_manifest(const Json& earlier, const Json& now) {
   Json m = earlier;
-  for (const char* key : {"train", "test", "action_counts"}) m[key] = now.at(key);
+  for (const char* key : {"train", "test", "action_counts", "decision_action_counts"})
+    m[key] = now.at(key);
   m["samples"] = now.at("train").get<long>() + now.at("test").get<long>();
   m["episodes"] = earlier.value("episodes", 0L) + now.at("episodes").get<long>();
   m["dpo_pairs"] = earlier.value("dpo_pairs", 0L) + now.at("dpo_pairs").get<long>();
@@ -170,6 +171,9 @@ ExportSummary export_dataset(const scenarios::Suite& suite, const ExportOptions&
     summary.test = static_cast<long>(test.size());
     const Json counts = earlier.value("action_counts", Json::object());
     for (const auto& [action, n] : counts.items()) summary.action_counts[action] = n.get<long>();
+    const Json offered = earlier.value("decision_action_counts", Json::object());
+    for (const auto& [action, n] : offered.items())
+      summary.decision_action_counts[action] = n.get<long>();
   } else {
     prepare_out_dir(o.out_dir);
   }
@@ -214,7 +218,9 @@ ExportSummary export_dataset(const scenarios::Suite& suite, const ExportOptions&
         if (k < o.skip_decisions || (k - o.skip_decisions) % o.stride != 0) return;
         if (taken >= o.max_per_episode || index >= end) return;
         const agents::Decision dec = teacher ? teacher->decide({snap, scenario, nullptr}) : driven;
-        if (taken_per_action[agents::format_action(dec.action)] >= per_action_cap) return;
+        const std::string action = agents::format_action(dec.action);
+        summary.decision_action_counts[action] += 1;
+        if (taken_per_action[action] >= per_action_cap) return;
         DatasetFrame frame = render(snap, scenario);
         std::vector<VisiblePerson> visible;
         if (frame.person_pixels) {
@@ -260,7 +266,6 @@ ExportSummary export_dataset(const scenarios::Suite& suite, const ExportOptions&
           if (!turns.empty()) dpo.push_back({{"id", id}, {"image", image}, {"turns", turns}});
           ++summary.train;
         }
-        const std::string action = agents::format_action(dec.action);
         summary.action_counts[action] += 1;
         taken_per_action[action] += 1;
         Json visible_ids = Json::array();
@@ -308,6 +313,8 @@ ExportSummary export_dataset(const scenarios::Suite& suite, const ExportOptions&
   write_file_atomic((dir / "samples.jsonl").string(), sample_lines);
   Json counts = Json::object();
   for (const auto& [action, n] : summary.action_counts) counts[action] = n;
+  Json decision_counts = Json::object();
+  for (const auto& [action, n] : summary.decision_action_counts) decision_counts[action] = n;
   Json questions = Json::array();
   for (int q = 0; q < 5; ++q) questions.push_back({{"category", kCategories[q]}, {"text", kQuestions[q]}});
   Json manifest = {{"format", "socnav/dataset@1"},
@@ -331,6 +338,7 @@ ExportSummary export_dataset(const scenarios::Suite& suite, const ExportOptions&
                    {"fact_names", fact_names()},
                    {"questions", questions},
                    {"action_counts", counts},
+                   {"decision_action_counts", decision_counts},
                    {"socnav_version", socnav_version()}};
   if (o.append) manifest = appended_manifest(earlier, manifest);
   write_file_atomic((dir / "dataset.json").string(), manifest.dump(2) + "\n");

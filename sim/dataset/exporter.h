@@ -77,6 +77,9 @@ struct ExportSummary {
   std::string driver;                        // who drove the episodes (the teacher, or DAgger's)
   std::string visibility_source;             // "id-image" or "geometry"
   std::map<std::string, long> action_counts;  // canonical action sentence -> frames (all splits)
+  // The teacher's action at every decision offered for a frame, those the share cap skipped
+  // included: the action frequencies of the states themselves (the cap changes the frames').
+  std::map<std::string, long> decision_action_counts;
 };
 
 // The teacher used when ExportOptions::teacher is empty.

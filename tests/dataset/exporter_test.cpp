@@ -188,6 +188,7 @@ TEST(Exporter, ActionShareCapBalancesTheTeachersActions) {
   long most = 0;
   for (const auto& [action, n] : uncapped.action_counts) most = std::max(most, n);
   ASSERT_GT(most, 6) << "the uncapped frames are already balanced: the test proves nothing";
+  EXPECT_EQ(uncapped.decision_action_counts, uncapped.action_counts);  // nothing was skipped
 
   fs::remove_all(dir);
   o.max_action_share = 0.5;
@@ -198,7 +199,20 @@ TEST(Exporter, ActionShareCapBalancesTheTeachersActions) {
     total += n;
   }
   EXPECT_EQ(total, 12);
-  EXPECT_EQ(nlohmann::json::parse(slurp(fs::path(dir) / "dataset.json"))["max_action_share"], 0.5);
+  // The decisions the cap skipped are still counted: the states' own action frequencies.
+  long skipped = 0;
+  for (const auto& [action, n] : capped.decision_action_counts) {
+    const long frames = capped.action_counts.count(action) ? capped.action_counts.at(action) : 0;
+    EXPECT_GE(n, frames) << action;
+    skipped += n - frames;
+  }
+  EXPECT_GT(skipped, 0);
+  const auto manifest = nlohmann::json::parse(slurp(fs::path(dir) / "dataset.json"));
+  EXPECT_EQ(manifest["max_action_share"], 0.5);
+  long recorded = 0;
+  for (const auto& [action, n] : manifest["decision_action_counts"].items())
+    recorded += n.get<long>();
+  EXPECT_EQ(recorded, total + skipped);
 
   o.max_action_share = 0.0;
   EXPECT_THROW(export_dataset(frontal_suite(1), o, blocks), std::invalid_argument);
@@ -311,6 +325,10 @@ TEST(Exporter, AppendAddsTrainFramesAndKeepsTheTestSplit) {
   long counted = 0;
   for (const auto& [action, n] : manifest["action_counts"].items()) counted += n.get<long>();
   EXPECT_EQ(counted, 18);
+  long decisions = 0;  // uncapped: every decision offered became a frame, in both exports
+  for (const auto& [action, n] : manifest["decision_action_counts"].items())
+    decisions += n.get<long>();
+  EXPECT_EQ(decisions, 18);
   // Other prompts or another teacher would mix data; no earlier export: nothing to append to.
   more.observation = {"route"};
   EXPECT_THROW(export_dataset(frontal_suite(1), more, blocks), std::invalid_argument);
