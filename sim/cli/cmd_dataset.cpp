@@ -2,7 +2,10 @@
 // episodes with the teacher policy, renders decision frames, annotates them from the true state
 // and writes sft.json / dpo.json / eval.jsonl / test.json + PNG frames (docs/dataset.md).
 #include <cstdio>
+#include <map>
 #include <memory>
+#include <set>
+#include <string>
 
 #include "scenarios/scenario.h"
 #include "scenarios/suite.h"
@@ -83,13 +86,19 @@ int run(DatasetArgs& a) {
               suite.name.c_str(), s.train, s.test, s.episodes, s.dpo_pairs, s.teacher.c_str(),
               s.visibility_source.c_str(), a.options.out_dir.c_str());
   // Frames per action, beside the teacher's decisions per action (they differ where
-  // --max-action-share skipped decisions).
+  // --max-action-share skipped decisions; an export appended to one from before the decision
+  // counts has fewer decisions than frames).
+  std::set<std::string> actions;
+  for (const auto* counts : {&s.action_counts, &s.decision_action_counts})
+    for (const auto& entry : *counts) actions.insert(entry.first);
+  auto count = [](const std::map<std::string, long>& counts, const std::string& action) {
+    const auto found = counts.find(action);
+    return found == counts.end() ? 0L : found->second;
+  };
   std::printf("  frames  decisions  action\n");
-  for (const auto& [action, n] : s.decision_action_counts) {
-    const auto frames = s.action_counts.find(action);
-    std::printf("  %6ld  %9ld  %s\n", frames == s.action_counts.end() ? 0L : frames->second, n,
-                action.c_str());
-  }
+  for (const std::string& action : actions)
+    std::printf("  %6ld  %9ld  %s\n", count(s.action_counts, action),
+                count(s.decision_action_counts, action), action.c_str());
   return 0;
 }
 
