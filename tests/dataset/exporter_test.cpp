@@ -175,6 +175,13 @@ TEST(Exporter, BadOptionsAreRejected) {
   fs::remove_all(dir);
 }
 
+// The frames (or decisions) of a dataset.json count object {action: n}.
+long count_sum(const nlohmann::json& counts) {
+  long sum = 0;
+  for (const auto& [action, n] : counts.items()) sum += n.get<long>();
+  return sum;
+}
+
 TEST(Exporter, ActionShareCapBalancesTheTeachersActions) {
   // The oracle mostly says "continue forward"; with a cap of 0.5 no action may fill more than 6
   // of the 12 frames, and the cap must actually have bitten (the uncapped export is lopsided).
@@ -209,10 +216,7 @@ TEST(Exporter, ActionShareCapBalancesTheTeachersActions) {
   EXPECT_GT(skipped, 0);
   const auto manifest = nlohmann::json::parse(slurp(fs::path(dir) / "dataset.json"));
   EXPECT_EQ(manifest["max_action_share"], 0.5);
-  long recorded = 0;
-  for (const auto& [action, n] : manifest["decision_action_counts"].items())
-    recorded += n.get<long>();
-  EXPECT_EQ(recorded, total + skipped);
+  EXPECT_EQ(count_sum(manifest["decision_action_counts"]), total + skipped);
 
   o.max_action_share = 0.0;
   EXPECT_THROW(export_dataset(frontal_suite(1), o, blocks), std::invalid_argument);
@@ -322,13 +326,9 @@ TEST(Exporter, AppendAddsTrainFramesAndKeepsTheTestSplit) {
   EXPECT_EQ(manifest["seed"], 4);  // the first export's
   ASSERT_EQ(manifest["appended"].size(), 1u);
   EXPECT_EQ(manifest["appended"][0]["driver"], "stop");
-  long counted = 0;
-  for (const auto& [action, n] : manifest["action_counts"].items()) counted += n.get<long>();
-  EXPECT_EQ(counted, 18);
-  long decisions = 0;  // uncapped: every decision offered became a frame, in both exports
-  for (const auto& [action, n] : manifest["decision_action_counts"].items())
-    decisions += n.get<long>();
-  EXPECT_EQ(decisions, 18);
+  EXPECT_EQ(count_sum(manifest["action_counts"]), 18);
+  // Uncapped: every decision offered became a frame, in both exports.
+  EXPECT_EQ(count_sum(manifest["decision_action_counts"]), 18);
   // Other prompts or another teacher would mix data; no earlier export: nothing to append to.
   more.observation = {"route"};
   EXPECT_THROW(export_dataset(frontal_suite(1), more, blocks), std::invalid_argument);
